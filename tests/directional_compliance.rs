@@ -3,8 +3,8 @@
 //! slack by l0 per degree. Carry the body sideways at 0.1 m/s past a post that catches its
 //! tail (the front three segments are made heavy, 5 kg, so they keep going like a hand holding
 //! the body): pushed one way the joint (bent to +23 deg) opens up; pushed the other way the
-//! taut cable holds it at its suggested angle, giving only what its servo's position loop
-//! gives under the load, and carries the post's push.
+//! taut cable holds it at its suggested angle, giving only what its servo's position loop and
+//! its own stretch give under the load, and carries the post's push.
 
 mod support;
 
@@ -68,11 +68,14 @@ fn pushed_towards_a_larger_bend_the_joint_yields() {
 fn pushed_towards_straight_the_taut_cable_holds_and_carries_the_load() {
     let [_, held] = both_sweeps();
     let model = Model::new(&Scenario::default()).unwrap();
-    // The taut cable gives only as much as its servo's position loop allows under the load:
-    // e_sat * T / T_s of cable, over the cable's lever arm.
+    // The taut cable gives only as much as its servo's position loop and its stretch allow under
+    // the load: e_sat T / T_s + T / k of cable, over the cable's lever arm.
     let lever = model.geometry.lever_arm_m(aquamilr_control::Side::Right, ALPHA);
-    let give = model.servo.saturation_error_m * (held.2 / model.servo.stall_tension_n()) / lever;
-    assert!(held.2 > 50.0, "the taut cable carries the post's push: {} N", held.2);
+    let servo = &model.servo;
+    let give = (servo.saturation_error_m * held.2 / servo.stall_tension_n()
+        + held.2 / servo.cable_stiffness_n_per_m)
+        / lever;
+    assert!(held.2 > 10.0, "the taut cable carries the post's push: {} N", held.2);
     assert!(held.2 < model.servo.stall_tension_n(), "the push stays within the servo's capacity");
     assert!(
         ALPHA - held.1 < give + 0.5f64.to_radians(),

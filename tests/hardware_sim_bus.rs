@@ -107,6 +107,11 @@ fn model(file: &str, feedback: bool, duration_s: f64) -> Model {
     let path = format!("{}/../../scenarios/{file}", env!("CARGO_MANIFEST_DIR"));
     let mut value: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
     value["compliance"]["feedback"] = serde_json::Value::Bool(feedback);
+    if feedback {
+        // Thresholds a hundredth of the paper's, so that the loads of a few seconds' swimming
+        // (a few percent of stall) cross them and G moves: the path under test is the reading.
+        value["compliance"]["thresholds"] = serde_json::json!([0.003, 0.005, 0.007]);
+    }
     // The simulator's trial logs its last tick at max_time_s; the robot's loop stops before duration.
     value["trial"]["max_time_s"] = serde_json::json!(duration_s - 0.05);
     Model::new(&Scenario::from_value(value).unwrap()).unwrap()
@@ -235,10 +240,19 @@ fn assert_log_is_the_simulation(runs: &Runs, model: &Model) {
     }
 }
 
-/// The robot run against the simulator's own trial from the same seed.
+/// The robot run against the simulator's own trial from the same seed. The bus applies each
+/// tick's goals a few milliseconds after the tick (as the robot does) where the trial applies
+/// them at the tick, so once the body presses on a post the two drift apart chaotically: the
+/// bodies (and the G their loads decide) are compared until the first contact.
 fn assert_log_follows_the_simulator(runs: &Runs, model: &Model) {
     let geometry = model.geometry;
-    for (k, (row, simulated)) in runs.log.iter().zip(&runs.simulated).enumerate() {
+    let first_contact =
+        runs.simulated.iter().position(|tick| tick.contact_force_n > 0.0).unwrap_or(usize::MAX);
+    assert!(
+        first_contact >= 20,
+        "a second of swimming to compare before the first contact (tick {first_contact})"
+    );
+    for (k, (row, simulated)) in runs.log.iter().zip(&runs.simulated).enumerate().take(first_contact) {
         assert_eq!(row.g, simulated.g, "tick {k}: G");
         for joint in 0..JOINT_COUNT {
             let suggested = (row.alpha_suggested_rad[joint] - simulated.alpha_suggested_rad[joint]).abs();
@@ -276,20 +290,23 @@ fn the_feedback_controller_reads_simulated_loads_through_present_load() {
     let runs = run_on_the_bus(&model, 2, 5.0);
     assert_log_is_the_simulation(&runs, &model);
     assert_log_follows_the_simulator(&runs, &model);
-    let raised = runs.log.iter().filter(|row| row.g.iter().any(|&g| g > 1.0)).count();
-    assert!(raised > 0, "loads read through Present Load crossed eq. 4's thresholds");
+    let first_contact =
+        runs.simulated.iter().position(|tick| tick.contact_force_n > 0.0).unwrap_or(usize::MAX);
+    let raised = runs.log.iter().take(first_contact).filter(|row| row.g.iter().any(|&g| g > 1.0)).count();
+    assert!(raised > 0, "loads read through Present Load crossed eq. 4's thresholds before any contact");
 }
 
 #[test]
 fn a_simulated_overload_faults_the_robot_and_torque_goes_off() {
-    // 0.5 Hz asks more of the servos than they have: in open water they reach stall within a
-    // few seconds; an overload time of 10 ms (two steps) makes the first such stall a trip.
-    let path = format!("{}/../../scenarios/open_water.json", env!("CARGO_MANIFEST_DIR"));
+    // At G = 0 the body is rigid; from seed 3 in the regular lattice it drives a segment into a
+    // post within seconds and a servo reaches stall; an overload time of 10 ms (shorter than the
+    // registers' 50 ms window) makes the first stalled window a trip.
+    let path = format!("{}/../../scenarios/regular_lattice.json", env!("CARGO_MANIFEST_DIR"));
     let mut value: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
-    value["gait"]["temporal_freq_hz"] = serde_json::json!(0.5);
+    value["compliance"]["g"] = serde_json::json!(0.0);
     value["servo"] = serde_json::json!({"overload_time_s": 0.01});
     let model = Model::new(&Scenario::from_value(value).unwrap()).unwrap();
-    let Driven { report, torque_on, .. } = drive(&model, 1, 20.0);
+    let Driven { report, torque_on, .. } = drive(&model, 3, 20.0);
 
     let RunOutcome::Faulted { cause: FaultCause::HardwareError(fault), .. } = &report.outcome else {
         panic!("expected an overload fault, got {:?}", report.outcome);

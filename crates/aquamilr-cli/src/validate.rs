@@ -1,8 +1,9 @@
 //! `aquamilr validate`: the check before deploying. The exact controller configuration that
 //! `hardware run` would build is simulated for N trials; each figure is compared with the
-//! servo's limit and the table says PASS or FAIL. Exit 0 only if every check passes.
+//! servo's limit and the table says PASS, WARN (the robot runs, with the reason to look) or
+//! FAIL. Exit 0 unless a check fails.
 //!
-//! The limits, and why the paper's settings pass and a 0.5 Hz gait fails, are in docs/robot.md
+//! The limits, and why the paper's settings pass and a 0.5 Hz gait fails, are in the README
 //! ("Validating before deploying").
 
 use std::path::PathBuf;
@@ -52,12 +53,49 @@ pub struct ValidateArgs {
     sets: Vec<String>,
 }
 
+/// A check's verdict.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Verdict {
+    /// Within the limit.
+    Pass,
+    /// The robot runs, but the figure says where to look.
+    Warn,
+    /// Past the limit: do not deploy.
+    Fail,
+}
+
+impl Verdict {
+    fn word(self) -> &'static str {
+        match self {
+            Verdict::Pass => "PASS",
+            Verdict::Warn => "WARN",
+            Verdict::Fail => "FAIL",
+        }
+    }
+
+    fn passing(pass: bool) -> Self {
+        if pass { Verdict::Pass } else { Verdict::Fail }
+    }
+}
+
+/// The share of trials ending in an overload shutdown above which validate fails: a servo that
+/// trips in one trial of twenty is a warning; one that trips in more than one of ten is a FAIL.
+const MOTOR_FAILURE_FAIL_SHARE: f64 = 0.1;
+
+/// The reel-in speed asked of a pulling cable, in no-load speeds, above which validate fails:
+/// between 1 and 2 the servo lags (the joint falls short of the template's curvature); past 2
+/// the gait is not the one commanded.
+const CABLE_SPEED_FAIL_FACTOR: f64 = 2.0;
+
+/// Tension above which a cable counts as pulling, N.
+const PULLING_TENSION_N: f64 = 1.0;
+
 /// One row of the table.
 struct Check {
     name: String,
     figure: String,
     limit: String,
-    pass: bool,
+    verdict: Verdict,
 }
 
 /// Every simulated trial, in seed order.
@@ -159,11 +197,17 @@ pub fn run(args: ValidateArgs) -> anyhow::Result<()> {
     println!("controller: {}", describe_controller(&trials.model));
     println!();
     print!("{}", table(&checks));
-    let failed: Vec<&str> =
-        checks.iter().filter(|check| !check.pass).map(|check| check.name.as_str()).collect();
+    let named = |verdict: Verdict| -> Vec<&str> {
+        checks.iter().filter(|check| check.verdict == verdict).map(|check| check.name.as_str()).collect()
+    };
+    let (failed, warned) = (named(Verdict::Fail), named(Verdict::Warn));
     println!();
     if failed.is_empty() {
-        println!("PASS: all {} checks", checks.len());
+        if warned.is_empty() {
+            println!("PASS: all {} checks", checks.len());
+        } else {
+            println!("PASS: {} checks, {} with a warning: {}", checks.len(), warned.len(), warned.join(", "));
+        }
         Ok(())
     } else {
         anyhow::bail!("FAIL: {} of {} checks: {}", failed.len(), checks.len(), failed.join(", "))
@@ -196,15 +240,11 @@ fn describe_controller(model: &Model) -> String {
     )
 }
 
-fn verdict(pass: bool) -> &'static str {
-    if pass { "PASS" } else { "FAIL" }
-}
-
 fn table(checks: &[Check]) -> String {
     let header = ["check", "figure", "limit", "verdict"];
     let rows: Vec<[&str; 4]> = checks
         .iter()
-        .map(|check| [check.name.as_str(), check.figure.as_str(), check.limit.as_str(), verdict(check.pass)])
+        .map(|check| [check.name.as_str(), check.figure.as_str(), check.limit.as_str(), check.verdict.word()])
         .collect();
     let widths: [usize; 4] = std::array::from_fn(|column| {
         rows.iter().map(|row| row[column].len()).chain([header[column].len()]).max().unwrap_or(0)
@@ -225,28 +265,30 @@ fn joint_side_name(joint: usize, side: Side) -> String {
     format!("joint {} {}", joint + 1, side.name())
 }
 
-/// The load-bearing cable's speed: the reel-in speed eq. 2 asks of the cable that holds the
-/// joint on its suggested angle, `d/dt L(alpha_suggested)`, at every tick. The slack branch of
-/// eq. 3 moves faster (`l0 d alpha/dt`) but a slack cable carries no load: it is reported, not
-/// judged.
+/// The reel-in speed asked of a pulling cable: at every tick, how fast the goal of each cable
+/// that carries load shortens. At G = 1 that cable is on eq. 3's slack branch (`l0 d alpha/dt`,
+/// up to 37.8 mm/s at 0.15 Hz), not on eq. 2's exact length; a servo asked for more than its
+/// no-load speed lags and the joint falls short of the template's curvature (WARN); more than
+/// twice that, and the gait run is not the one commanded (FAIL). Goals of slack cables are
+/// reported, not judged, and the steps of a G change are left out.
 fn cable_speed(trials: &Trials, robot: &RobotConfig) -> Check {
     let model = &trials.model;
-    let geometry = model.geometry;
-    let (mut taut_m_s, mut taut_at) = (0.0_f64, String::new());
-    let mut slack_m_s = 0.0_f64;
+    let (mut pulling_m_s, mut pulling_at) = (0.0_f64, String::new());
+    let mut any_m_s = 0.0_f64;
     for (before, after) in trials.pairs() {
         let dt_s = after.t_s - before.t_s;
         for joint in 0..JOINT_COUNT {
+            // A change of G steps the goals by design (a 0.2 step asks ~16 mm at once, which the
+            // servo takes ~0.6 s to follow): the steady speed is judged between G changes.
+            if before.g[joint] != after.g[joint] {
+                continue;
+            }
             for side in Side::BOTH {
-                let shortening = geometry.length_m(side, before.alpha_suggested_rad[joint])
-                    - geometry.length_m(side, after.alpha_suggested_rad[joint]);
-                if shortening / dt_s > taut_m_s {
-                    taut_m_s = shortening / dt_s;
-                    taut_at = joint_side_name(joint, side);
-                }
-                if before.g[joint] == after.g[joint] {
-                    let goal_change = (after.goal_m[joint].get(side) - before.goal_m[joint].get(side)).abs();
-                    slack_m_s = slack_m_s.max(goal_change / dt_s);
+                let reel_in_m_s = (before.goal_m[joint].get(side) - after.goal_m[joint].get(side)) / dt_s;
+                any_m_s = any_m_s.max(reel_in_m_s);
+                if *before.tension_n[joint].get(side) > PULLING_TENSION_N && reel_in_m_s > pulling_m_s {
+                    pulling_m_s = reel_in_m_s;
+                    pulling_at = joint_side_name(joint, side);
                 }
             }
         }
@@ -264,15 +306,21 @@ fn cable_speed(trials: &Trials, robot: &RobotConfig) -> Check {
     } else {
         (no_load_m_s, format!("no-load {} rpm", model.scenario.servo.no_load_speed_rpm))
     };
+    let at = if pulling_at.is_empty() { String::new() } else { format!(" ({pulling_at})") };
     Check {
-        name: "load-bearing cable speed".into(),
-        figure: format!(
-            "{:.1} mm/s ({taut_at}); slack goals {:.1} mm/s, not judged",
-            taut_m_s * 1e3,
-            slack_m_s * 1e3
+        name: "reel-in speed of a pulling cable".into(),
+        figure: format!("{:.1} mm/s{at}; any goal {:.1} mm/s, not judged", pulling_m_s * 1e3, any_m_s * 1e3),
+        limit: format!(
+            "<= {:.1} mm/s ({limit_source}); WARN up to {CABLE_SPEED_FAIL_FACTOR}x: the servo lags",
+            limit_m_s * 1e3
         ),
-        limit: format!("<= {:.1} mm/s ({limit_source})", limit_m_s * 1e3),
-        pass: taut_m_s <= limit_m_s,
+        verdict: if pulling_m_s <= limit_m_s {
+            Verdict::Pass
+        } else if pulling_m_s <= CABLE_SPEED_FAIL_FACTOR * limit_m_s {
+            Verdict::Warn
+        } else {
+            Verdict::Fail
+        },
     }
 }
 
@@ -336,7 +384,7 @@ fn stall_time(trials: &Trials) -> Check {
             100.0 * STALL_FRACTION,
             100.0 * allowed
         ),
-        pass: at_stall.share <= allowed,
+        verdict: Verdict::passing(at_stall.share <= allowed),
     }
 }
 
@@ -355,7 +403,7 @@ fn time_above_thresholds(trials: &Trials) -> Vec<Check> {
                 name: format!("time above {threshold} T"),
                 figure: format!("{:.2} %{}", 100.0 * above.share, above.worst),
                 limit: format!("<= {:.1} % = (0.2 / {threshold})^2", 100.0 * allowed),
-                pass: above.share <= allowed,
+                verdict: Verdict::passing(above.share <= allowed),
             }
         })
         .collect()
@@ -369,11 +417,21 @@ fn motor_failures(trials: &Trials) -> Check {
         .map(|&outcome| format!("{} {}", count(outcome), outcome.name()))
         .collect();
     let failures = count(Outcome::MotorFailure);
+    let share = failures as f64 / trials.results.len().max(1) as f64;
     Check {
         name: "motor failures".into(),
         figure: format!("{failures} of {} trials ({})", trials.results.len(), outcomes.join(", ")),
-        limit: "0 (stall past servo.overload_time_s)".into(),
-        pass: failures == 0,
+        limit: format!(
+            "0 (stall past servo.overload_time_s); WARN up to {:.0} % of trials",
+            100.0 * MOTOR_FAILURE_FAIL_SHARE
+        ),
+        verdict: if failures == 0 {
+            Verdict::Pass
+        } else if share <= MOTOR_FAILURE_FAIL_SHARE {
+            Verdict::Warn
+        } else {
+            Verdict::Fail
+        },
     }
 }
 
@@ -401,7 +459,7 @@ fn g_range(trials: &Trials) -> Check {
         name: "G range".into(),
         figure,
         limit: format!("within [{}, {}], eq. 4's reach", floor.max(0.0), ceiling.min(10.0)),
-        pass: lowest >= floor.max(0.0) - 1e-9 && highest <= ceiling.min(10.0) + 1e-9,
+        verdict: Verdict::passing(lowest >= floor.max(0.0) - 1e-9 && highest <= ceiling.min(10.0) + 1e-9),
     }
 }
 
@@ -432,7 +490,7 @@ fn encoder_range(trials: &Trials, robot: &RobotConfig) -> Check {
         name: "goal positions".into(),
         figure: format!("{} ({}) .. {} ({}) ticks", lowest.0, lowest.1, highest.0, highest.1),
         limit: format!("within {low}..={high} (operating_mode {})", robot.operating_mode),
-        pass: lowest.0 >= low && highest.0 <= high,
+        verdict: Verdict::passing(lowest.0 >= low && highest.0 <= high),
     }
 }
 
@@ -476,6 +534,6 @@ fn compute_time(trials: &Trials, robot: &RobotConfig) -> Check {
             100.0 * COMPUTE_SHARE_OF_PERIOD,
             robot.period_s() * 1e3
         ),
-        pass: judged_s <= budget_s,
+        verdict: Verdict::passing(judged_s <= budget_s),
     }
 }

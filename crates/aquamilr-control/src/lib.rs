@@ -42,4 +42,4 @@ pub use controller::{Controller, ControllerConfig, Tick};
 pub use error::ControlError;
 pub use feedback::{FeedbackParams, TorqueFeedback};
 pub use gait::{JOINT_COUNT, Serpenoid};
-pub use policy::{CompliancePolicy, PAPER_SLACK_M_PER_RAD};
+pub use policy::{CompliancePolicy, PAPER_SLACK_M_PER_RAD, PolicyForm};

@@ -1,33 +1,56 @@
 //! The compliance policy (paper, eq. 3): cable lengths from the suggested angle and G, and the
-//! joint-angle interval those lengths leave free.
+//! joint-angle interval those lengths leave free. Two variants: eq. 3 as the paper prints it,
+//! and as the lab's control script ran it on the robot; they part above G = 1.
 
 use crate::cable::{CableGeometry, CablePair, Side};
 
 /// `l0` = 0.73 mm/deg, the paper's relaxed-length rate, in m/rad.
 pub const PAPER_SLACK_M_PER_RAD: f64 = 0.73e-3 * 180.0 / std::f64::consts::PI;
 
+/// Which form of eq. 3 the policy follows.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum PolicyForm {
+    /// The lab's control script, which produced the robot's results: the loosened cable is
+    /// `L(gamma) + l0 |gamma -+ alpha|`, eq. 2 evaluated at gamma itself (even past the joint's
+    /// range, where it keeps the cable tighter than the printed form).
+    #[default]
+    AsRun,
+    /// Eq. 3 as printed: `L(min(A, gamma)) + l0 (gamma -+ alpha)`. Above G = 1 the slack grows
+    /// with `l0 (gamma - A)` on top of `L(A)`, and from G = 1.5 a joint at the gait's peak is
+    /// passive.
+    AsPrinted,
+}
+
 /// Eq. 3 with `gamma = (2 G - 1) A`:
 ///
 /// ```text
-/// left  = L_left(alpha)                          if alpha <= -gamma
-///       = L_left(-min(A, gamma)) + l0 (gamma + alpha)   otherwise
-/// right = L_right(alpha)                         if alpha >= gamma
-///       = L_right(min(A, gamma)) + l0 (gamma - alpha)   otherwise
+/// left  = L_left(alpha)                   if alpha <= -gamma
+///       = L_left(-r) + l0 (gamma + alpha) otherwise
+/// right = L_right(alpha)                  if alpha >= gamma
+///       = L_right(r) + l0 (gamma - alpha) otherwise
 /// ```
 ///
-/// G = 0 pins the joint, G = 0.5 lets it bend only further than suggested, G = 1 lets it
-/// deviate both ways, and a large G (1.75 in the paper) leaves it free.
+/// with `r = gamma` as run on the robot ([`PolicyForm::AsRun`]) or `r = min(A, gamma)` as
+/// printed ([`PolicyForm::AsPrinted`]); the two agree for G <= 1. G = 0 pins the joint, G = 0.5
+/// lets it bend only further than suggested, G = 1 lets it deviate both ways, and a large G
+/// (1.75 in the paper) leaves it (nearly) free.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CompliancePolicy {
     /// The cable geometry of eq. 2.
     pub geometry: CableGeometry,
     /// l0: slack paid out per radian of `gamma +- alpha`, m/rad.
     pub slack_m_per_rad: f64,
+    /// As run (default) or as printed.
+    pub form: PolicyForm,
 }
 
 impl Default for CompliancePolicy {
     fn default() -> Self {
-        Self { geometry: CableGeometry::default(), slack_m_per_rad: PAPER_SLACK_M_PER_RAD }
+        Self {
+            geometry: CableGeometry::default(),
+            slack_m_per_rad: PAPER_SLACK_M_PER_RAD,
+            form: PolicyForm::AsRun,
+        }
     }
 }
 
@@ -38,7 +61,10 @@ impl CompliancePolicy {
         let geometry = &self.geometry;
         let l0 = self.slack_m_per_rad;
         let gamma = (2.0 * g - 1.0) * amplitude_rad;
-        let reach = amplitude_rad.min(gamma);
+        let reach = match self.form {
+            PolicyForm::AsRun => gamma,
+            PolicyForm::AsPrinted => amplitude_rad.min(gamma),
+        };
         let left = if alpha_rad <= -gamma {
             geometry.length_m(Side::Left, alpha_rad)
         } else {
@@ -135,9 +161,53 @@ mod tests {
         assert!((lower - A55).abs() < 1e-9);
     }
 
+    /// How far the pulling cable lets a joint bend at the gait's peak (alpha = A = 55 deg): the
+    /// right cable's lower bound, deg; `None` if that cable never engages (passive).
+    fn reach_at_peak_deg(form: PolicyForm, g: f64) -> Option<f64> {
+        let p = CompliancePolicy { form, ..policy() };
+        let (lower, _) = p.bounds_rad(p.cable_lengths_m(A55, g, A55));
+        lower.is_finite().then(|| lower.to_degrees())
+    }
+
     #[test]
-    fn g_1_75_frees_the_whole_mechanical_range() {
+    fn as_run_and_as_printed_agree_up_to_g_1_and_part_above_it() {
+        // Hand-computed from eq. 2-3 (Lc = 21.95 mm, Lj = 24.38 mm, l0 = 0.73 mm/deg):
+        // G            1.1    1.2    1.4     1.6      1.75
+        // as printed   39.6   23.0   -18.3   passive  passive
+        // as run       51.2   47.6   40.8    33.6     27.4
+        // (a negative reach is below the joint's other side: the cable never engages in the
+        // gait, as the joint never gets there.) With this geometry the exact values are 39.59,
+        // 22.98, -18.23 and 51.18, 47.61, 40.79, 33.62, 27.39: the table, to within 0.1 deg.
+        let printed = [(1.1, Some(39.6)), (1.2, Some(23.0)), (1.4, Some(-18.3)), (1.6, None), (1.75, None)];
+        let run = [(1.1, 51.2), (1.2, 47.6), (1.4, 40.8), (1.6, 33.6), (1.75, 27.4)];
+        for (g, expected) in printed {
+            let got = reach_at_peak_deg(PolicyForm::AsPrinted, g);
+            match (got, expected) {
+                (Some(got), Some(expected)) => assert!((got - expected).abs() < 0.1, "printed G={g}: {got}"),
+                (None, None) => {}
+                _ => panic!("printed G={g}: {got:?} against {expected:?}"),
+            }
+        }
+        for (g, expected) in run {
+            let got = reach_at_peak_deg(PolicyForm::AsRun, g).expect("the as-run cable engages");
+            assert!((got - expected).abs() < 0.1, "as run G={g}: {got}");
+        }
+        for g in [0.0, 0.25, 0.5, 0.75, 1.0] {
+            for alpha in [-A55, -0.3, 0.0, 0.5, A55] {
+                let run =
+                    CompliancePolicy { form: PolicyForm::AsRun, ..policy() }.cable_lengths_m(A55, g, alpha);
+                let printed = CompliancePolicy { form: PolicyForm::AsPrinted, ..policy() }
+                    .cable_lengths_m(A55, g, alpha);
+                assert_eq!(run, printed, "G = {g}, alpha = {alpha}");
+            }
+        }
+    }
+
+    #[test]
+    fn g_1_75_frees_the_whole_mechanical_range_as_printed() {
         let range = 80f64.to_radians();
+        let p = CompliancePolicy { form: PolicyForm::AsPrinted, ..policy() };
+        let bounds = |g: f64, alpha: f64| p.bounds_rad(p.cable_lengths_m(A55, g, alpha));
         for k in 0..=40 {
             let alpha = -A55 + 2.0 * A55 * k as f64 / 40.0;
             let (lower, upper) = bounds(1.75, alpha);

@@ -3,7 +3,6 @@
 
 use aquamilr_control::dynamixel::{CableServo, RobotConfig, SERVO_COUNT};
 use aquamilr_control::{CableGoals, CablePair, Controller, JOINT_COUNT, ServoReading};
-use aquamilr_sim::scenario::LoadSignal;
 use aquamilr_sim::{Model, Pose2, World, place};
 
 use crate::error::BridgeError;
@@ -26,8 +25,8 @@ pub struct AxisCommand {
 pub struct AxisState {
     /// Cable length, m.
     pub length_m: f64,
-    /// The simulated load signal (drive effort or tension / stall tension, per the scenario's
-    /// `compliance.load_signal`), positive reeling in, in [-1, 1].
+    /// The load register the scenario's `compliance.load_signal` names (Present Load or Present
+    /// PWM), positive reeling in, fraction of maximum.
     pub load_fraction: f64,
     /// Its servo was held at stall past `servo.overload_time_s`: an overload shutdown.
     pub overloaded: bool,
@@ -47,7 +46,7 @@ pub struct SimSnapshot {
     pub goal_m: CableGoals,
     /// Cable lengths set by the pulleys, m.
     pub cable_m: CableGoals,
-    /// Cable tensions times pulley radius, N m.
+    /// Cable tensions times pulley radius over the servos' last averaging window, N m.
     pub shaft_torque_nm: [CablePair<f64>; JOINT_COUNT],
     /// The load signal each servo reports (as the simulator's own controller reads it).
     pub load: [CablePair<f64>; JOINT_COUNT],
@@ -159,22 +158,18 @@ impl SharedRobot {
 
         let (joint, side) = joint_side(slot);
         let cable = *self.world.cables()[joint].get(side);
-        let stalled = cable.stall_time_s >= self.model.servo.overload_time_s;
+        let registers = *self.world.registers()[joint].get(side);
+        let stalled = registers.stall_time_s >= self.model.servo.overload_time_s;
         let overloaded = stalled && !self.overload_reported[slot];
         self.overload_reported[slot] = stalled;
-        AxisState { length_m: cable.length_m, load_fraction: self.load_fraction(&cable), overloaded }
-    }
-
-    fn load_fraction(&self, cable: &aquamilr_sim::servo::CableState) -> f64 {
-        match self.model.scenario.compliance.load_signal {
-            LoadSignal::DriveEffort => cable.drive,
-            LoadSignal::Tension => cable.tension_n / self.model.servo.stall_tension_n(),
-        }
+        let load_fraction = registers.reading(self.model.scenario.compliance.load_signal);
+        AxisState { length_m: cable.length_m, load_fraction, overloaded }
     }
 
     /// The robot now.
     pub fn snapshot(&self) -> SimSnapshot {
-        let cables = self.world.cables();
+        let (cables, registers) = (self.world.cables(), self.world.registers());
+        let signal = self.model.scenario.compliance.load_signal;
         let pair = |values: &[f64; SERVO_COUNT], joint: usize| CablePair {
             left: values[2 * joint],
             right: values[2 * joint + 1],
@@ -186,9 +181,9 @@ impl SharedRobot {
             goal_m: std::array::from_fn(|joint| pair(&self.goal_m, joint)),
             cable_m: std::array::from_fn(|joint| cables[joint].map(|cable| cable.length_m)),
             shaft_torque_nm: std::array::from_fn(|joint| {
-                cables[joint].map(|cable| cable.shaft_torque_nm(&self.model.servo))
+                registers[joint].map(|r| r.shaft_torque_nm(&self.model.servo))
             }),
-            load: std::array::from_fn(|joint| cables[joint].map(|cable| self.load_fraction(&cable))),
+            load: std::array::from_fn(|joint| registers[joint].map(|r| r.reading(signal))),
             torque_enabled: std::array::from_fn(|joint| CablePair {
                 left: self.torque_enabled[2 * joint],
                 right: self.torque_enabled[2 * joint + 1],

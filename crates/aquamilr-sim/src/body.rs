@@ -29,6 +29,59 @@ impl Pose2 {
     }
 }
 
+/// The collision outline of one segment, in its own frame (x towards the head): a capsule of
+/// `radius_m` about the axis from `back_m` to `front_m`, m.
+///
+/// The hull is a continuous sleeve: every interior segment's axis runs pin to pin, so the
+/// capsules of neighbouring segments share the pin's disc and their union is the body's polyline
+/// swept by a disc, with no notch at a bent joint. The head's and the tail's outer ends are
+/// pulled in by the radius so that the whole hull is exactly the body's pin-to-pin length.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct SegmentHull {
+    /// Front end of the axis, m (+x).
+    pub front_m: f64,
+    /// Back end of the axis, m.
+    pub back_m: f64,
+    /// Radius, m.
+    pub radius_m: f64,
+}
+
+impl SegmentHull {
+    /// The capsule's outline placed at `pose`, counter-clockwise, as a closed polygon with
+    /// `cap_points` points on each end cap (world coordinates, m): the shape of the collider.
+    pub fn outline(&self, pose: &Pose2, cap_points: usize) -> Vec<[f64; 2]> {
+        let (c, s) = (pose.heading_rad.cos(), pose.heading_rad.sin());
+        let place = |u: f64, v: f64| [pose.x_m + u * c - v * s, pose.y_m + u * s + v * c];
+        let n = cap_points.max(2);
+        let half_turn = |centre: f64, from: f64| {
+            (0..n).map(move |k| {
+                let angle = from + std::f64::consts::PI * k as f64 / (n - 1) as f64;
+                (centre + self.radius_m * angle.cos(), self.radius_m * angle.sin())
+            })
+        };
+        let mut points: Vec<[f64; 2]> = half_turn(self.front_m, -std::f64::consts::FRAC_PI_2)
+            .chain(half_turn(self.back_m, std::f64::consts::FRAC_PI_2))
+            .map(|(u, v)| place(u, v))
+            .collect();
+        points.push(points[0]);
+        points
+    }
+}
+
+/// The hull of every segment of lengths `lengths_m` (head first) and width `width_m`.
+pub fn hull(lengths_m: &[f64; SEGMENT_COUNT], width_m: f64) -> [SegmentHull; SEGMENT_COUNT] {
+    let radius = width_m / 2.0;
+    std::array::from_fn(|k| {
+        let half = lengths_m[k] / 2.0;
+        let front = if k == 0 { half - radius } else { half };
+        let back = if k == SEGMENT_COUNT - 1 { -half + radius } else { -half };
+        // A segment shorter than the width (not allowed by the scenario) degenerates to a disc.
+        let (front, back) =
+            if front < back { (0.5 * (front + back), 0.5 * (front + back)) } else { (front, back) };
+        SegmentHull { front_m: front, back_m: back, radius_m: radius }
+    })
+}
+
 /// Segment centres and headings, head first, for the head segment at `head` and joint angles
 /// `alpha_rad` (joint i joins segment i-1 to i; `heading_i = heading_{i-1} + alpha_i`, so a
 /// positive alpha bends the body to its right).
@@ -92,6 +145,37 @@ mod tests {
         // Walking tail to head, the direction turns clockwise: the bend's inside is the right.
         let cross = poses[1].axis()[0] * poses[0].axis()[1] - poses[1].axis()[1] * poses[0].axis()[0];
         assert!(cross < 0.0);
+    }
+
+    #[test]
+    fn the_hull_is_continuous_and_as_long_as_the_body() {
+        let lengths = [0.11; 6];
+        let hull = hull(&lengths, 0.068);
+        // Outer ends: the head's front cap reaches the body's front, the tail's back cap its end.
+        assert!((hull[0].front_m + hull[0].radius_m - 0.055).abs() < 1e-12);
+        assert!((hull[5].back_m - hull[5].radius_m + 0.055).abs() < 1e-12);
+        // Interior ends sit on the pins: neighbouring capsules share the pin's disc.
+        for k in 0..5 {
+            assert!((hull[k].back_m + 0.055).abs() < 1e-12 && (hull[k + 1].front_m - 0.055).abs() < 1e-12);
+        }
+        let span = hull[0].front_m + hull[0].radius_m - hull[0].back_m
+            + (1..5).map(|k| hull[k].front_m - hull[k].back_m).sum::<f64>()
+            + hull[5].front_m
+            - hull[5].back_m
+            + hull[5].radius_m;
+        assert!((span - 0.66).abs() < 1e-12, "{span}");
+    }
+
+    #[test]
+    fn the_outline_spans_the_capsule() {
+        let hull = SegmentHull { front_m: 0.02, back_m: -0.055, radius_m: 0.034 };
+        let outline =
+            hull.outline(&Pose2 { x_m: 1.0, y_m: 2.0, heading_rad: std::f64::consts::FRAC_PI_2 }, 9);
+        // Heading +y: the front cap's tip is at y = 2 + 0.02 + 0.034, the back's at 2 - 0.089.
+        let ys = outline.iter().map(|p| p[1]);
+        let (low, high) = ys.fold((f64::MAX, f64::MIN), |(l, h), y| (l.min(y), h.max(y)));
+        assert!((high - 2.054).abs() < 1e-12 && (low - 1.911).abs() < 1e-12, "{low} {high}");
+        assert_eq!(outline.first(), outline.last());
     }
 
     #[test]

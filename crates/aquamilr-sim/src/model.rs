@@ -1,11 +1,14 @@
 //! The immutable model of a scenario: every derived quantity the step needs, computed once.
 
-use aquamilr_control::{CableGeometry, CompliancePolicy, ControllerConfig, FeedbackParams, Serpenoid};
+use aquamilr_control::{
+    CableGeometry, CompliancePolicy, ControllerConfig, FeedbackParams, PolicyForm, Serpenoid,
+};
 
+use crate::body::{SegmentHull, hull};
 use crate::error::SimError;
 use crate::fluid::{SegmentFluid, immersed_depth_m};
 use crate::lattice::post_centres;
-use crate::scenario::{SEGMENT_COUNT, Scenario};
+use crate::scenario::{Policy, SEGMENT_COUNT, Scenario};
 use crate::servo::ServoModel;
 
 /// One rigid segment.
@@ -32,6 +35,8 @@ pub struct Model {
     pub geometry: CableGeometry,
     /// Segments 0 (head) to 5.
     pub segments: [SegmentModel; SEGMENT_COUNT],
+    /// The collision outline of every segment: a continuous sleeve (see [`SegmentHull`]).
+    pub hull: [SegmentHull; SEGMENT_COUNT],
     /// Mechanical range of each joint, +- rad.
     pub joint_range_rad: f64,
     /// The servos.
@@ -42,6 +47,9 @@ pub struct Model {
     pub steps_per_tick: usize,
     /// Jam window in control ticks.
     pub jam_window_ticks: usize,
+    /// Weight of the newest step in the low-passed axial acceleration of the added-mass
+    /// correction, `1 - exp(-dt / sim.added_mass_filter_s)` (1: unfiltered).
+    pub added_mass_blend: f64,
 }
 
 impl Model {
@@ -65,6 +73,10 @@ impl Model {
             policy: CompliancePolicy {
                 geometry,
                 slack_m_per_rad: compliance.slack_mm_per_deg * 1e-3 * 180.0 / std::f64::consts::PI,
+                form: match compliance.policy {
+                    Policy::AsRun => PolicyForm::AsRun,
+                    Policy::AsPrinted => PolicyForm::AsPrinted,
+                },
             },
             g: compliance.g.per_joint(),
             feedback,
@@ -103,6 +115,9 @@ impl Model {
             pulley_radius_m,
             no_load_speed_m_s: servo.no_load_speed_rpm * std::f64::consts::TAU / 60.0 * pulley_radius_m,
             saturation_error_m: servo.saturation_error_deg.to_radians() * pulley_radius_m,
+            backdrive_torque_nm: servo.backdrive_torque_nm,
+            cable_stiffness_n_per_m: scenario.cable.stiffness_n_per_mm * 1e3,
+            cable_damping_n_s_per_m: scenario.cable.damping_n_s_per_m,
             overload_time_s: servo.overload_time_s,
         };
         let window_s = scenario.trial.jam_window_periods / scenario.gait.temporal_freq_hz;
@@ -111,11 +126,17 @@ impl Model {
             controller,
             geometry,
             segments,
+            hull: hull(&scenario.body.segment_length_m, scenario.body.width_m),
             joint_range_rad: scenario.body.joint_range_deg.to_radians(),
             servo,
             posts_m: post_centres(&scenario.lattice)?,
             steps_per_tick: scenario.steps_per_tick(),
             jam_window_ticks: (window_s * scenario.control.rate_hz).ceil() as usize,
+            added_mass_blend: if scenario.sim.added_mass_filter_s > 0.0 {
+                1.0 - (-scenario.sim.dt_s / scenario.sim.added_mass_filter_s).exp()
+            } else {
+                1.0
+            },
         })
     }
 

@@ -55,9 +55,17 @@ pub struct TickRecord {
     pub goal_m: [CablePair<f64>; JOINT_COUNT],
     /// Actual cable lengths (pulley position), m.
     pub cable_m: [CablePair<f64>; JOINT_COUNT],
-    /// Servo shaft torque (tension times pulley radius), N m.
+    /// Cable tension, the solver's impulse over the servo's last averaging window divided by
+    /// the window, N.
+    pub tension_n: [CablePair<f64>; JOINT_COUNT],
+    /// Servo shaft torque (that tension times pulley radius), N m.
     pub shaft_torque_nm: [CablePair<f64>; JOINT_COUNT],
-    /// The load the controller read this tick, fraction of maximum.
+    /// Present Load of every servo, fraction of stall torque.
+    pub present_load: [CablePair<f64>; JOINT_COUNT],
+    /// Present PWM of every servo, fraction of full drive.
+    pub present_pwm: [CablePair<f64>; JOINT_COUNT],
+    /// The load the controller read this tick (the register `compliance.load_signal` names),
+    /// fraction of maximum.
     pub load: [CablePair<f64>; JOINT_COUNT],
     /// Sum of all post contact forces, mean over the last control period, N.
     pub contact_force_n: f64,

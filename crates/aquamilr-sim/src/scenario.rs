@@ -105,15 +105,30 @@ impl<'de> Deserialize<'de> for JointG {
     }
 }
 
-/// Which signal the controller reads as a servo's load.
+/// Which servo register the feedback controller reads as a servo's load.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum LoadSignal {
-    /// Like the Present Load register: the drive effort, high under torque and also when the
-    /// servo drives hard to keep up with a fast goal.
-    DriveEffort,
-    /// The cable tension alone, as a fraction of stall tension.
-    Tension,
+    /// Present Load (register 126), as the lab's script reads it: the firmware's estimate of
+    /// the torque on the output, here the shaft torque (cable tension times pulley radius) over
+    /// the register's averaging window, as a fraction of stall torque, in 0.1 % steps.
+    #[serde(alias = "tension")]
+    PresentLoad,
+    /// Present PWM (register 124): the drive output, high under torque and also whenever the
+    /// servo drives hard to keep up with a fast goal, loaded or not.
+    #[serde(alias = "drive_effort")]
+    PresentPwm,
+}
+
+/// Which form of eq. 3 the controller runs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Policy {
+    /// The lab's control script, as the robot ran it: the loosened cable is
+    /// `L(gamma) + l0 |gamma -+ alpha|`.
+    AsRun,
+    /// Eq. 3 as printed in the paper: `L(min(A, gamma)) + l0 (gamma -+ alpha)`.
+    AsPrinted,
 }
 
 /// `compliance.*`: the compliance policy and the feedback controller.
@@ -132,8 +147,10 @@ pub struct Compliance {
     pub hold_s: f64,
     /// l0, mm of slack per degree (paper: 0.73).
     pub slack_mm_per_deg: f64,
-    /// The load the controller reads.
+    /// The register the feedback controller reads as the load (lab script: Present Load).
     pub load_signal: LoadSignal,
+    /// The form of eq. 3 (default: as the robot ran it; they differ only above G = 1).
+    pub policy: Policy,
 }
 
 impl Default for Compliance {
@@ -145,7 +162,8 @@ impl Default for Compliance {
             step: 0.2,
             hold_s: 0.5,
             slack_mm_per_deg: 0.73,
-            load_signal: LoadSignal::DriveEffort,
+            load_signal: LoadSignal::PresentLoad,
+            policy: Policy::AsRun,
         }
     }
 }
@@ -210,12 +228,25 @@ pub struct Cable {
     pub lc_mm: f64,
     /// Lj, axial offset of a cable anchor from the pin, mm (lab code: 24.38).
     pub lj_mm: f64,
+    /// Stiffness of one cable run with what it pulls on, N/mm (estimate: a low-stretch braid
+    /// stretches 3-5 % at its break load; 0.05 m of it near the servo's 294 N stall tension then
+    /// gives ~3 mm, i.e. ~100 N/mm; range 50-300 N/mm, a judgement). The paper calls the cables
+    /// non-elastic: 0.3 mm at 30 N is that.
+    pub stiffness_n_per_mm: f64,
+    /// Damping of a cable's stretch, N s/m (estimate: a polymer loss factor of ~0.05 on the
+    /// joint's cable mode).
+    pub damping_n_s_per_m: f64,
 }
 
 impl Default for Cable {
     fn default() -> Self {
         let geometry = CableGeometry::default();
-        Self { lc_mm: geometry.lc_m * 1e3, lj_mm: geometry.lj_m * 1e3 }
+        Self {
+            lc_mm: geometry.lc_m * 1e3,
+            lj_mm: geometry.lj_m * 1e3,
+            stiffness_n_per_mm: 100.0,
+            damping_n_s_per_m: 20.0,
+        }
     }
 }
 
@@ -232,8 +263,17 @@ pub struct Servo {
     /// Position error at which the drive saturates, deg of pulley (default P gain 640/128 and
     /// PWM limit 885: 177 ticks = 15.6 deg).
     pub saturation_error_deg: f64,
+    /// Friction of the gearbox against being back-driven, at the shaft, N m: a taut cable whose
+    /// servo pulls holds up to this much more than the torque-speed line before it is paid out
+    /// (no XL430 measurement exists; an XL330 identification finds ~0.02 N m of Coulomb
+    /// friction; range 0.02-0.1 N m, a judgement).
+    pub backdrive_torque_nm: f64,
     /// Time at stall torque before the overload shutdown trips, s (estimate; not published).
     pub overload_time_s: f64,
+    /// Averaging window of the Present Load and Present PWM registers and of the overload
+    /// timer, s (estimate: the firmware's filter is not published; 0.05 s is the lab's control
+    /// period, so each reading is the mean over the tick before it).
+    pub load_window_s: f64,
 }
 
 impl Default for Servo {
@@ -243,7 +283,9 @@ impl Default for Servo {
             no_load_speed_rpm: 57.0,
             pulley_radius_mm: 4.76,
             saturation_error_deg: 15.6,
+            backdrive_torque_nm: 0.05,
             overload_time_s: 1.0,
+            load_window_s: 0.05,
         }
     }
 }
@@ -318,7 +360,9 @@ pub struct Lattice {
     /// relative paths are relative to the scenario file.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub posts_file: Option<String>,
-    /// Coulomb friction between hull and post.
+    /// Coulomb friction between hull and post (polyethylene sleeve on wet PVC: no data exist;
+    /// cable jackets in PVC conduit give 0.35 lubricated to 0.65 dry, so 0.3 with a range of
+    /// 0.1-0.65, a judgement).
     pub friction: f64,
     /// Restitution of a hull-post impact.
     pub restitution: f64,
@@ -336,7 +380,7 @@ impl Default for Lattice {
             seed: 0,
             posts: Vec::new(),
             posts_file: None,
-            friction: 0.2,
+            friction: 0.3,
             restitution: 0.1,
         }
     }
@@ -381,13 +425,19 @@ pub struct Sim {
     pub dt_s: f64,
     /// rapier solver substeps per step.
     pub substeps: usize,
+    /// rapier's projected Gauss-Seidel iterations per substep.
+    pub solver_iterations: usize,
     /// rapier's length unit (scales its contact tolerances), m.
     pub length_unit_m: f64,
+    /// Time constant of the low-pass on the axial acceleration that drives the along-axis
+    /// added-mass correction, s (0: unfiltered). Numerical: it damps a step-to-step oscillation
+    /// of the lagged correction in the jointed chain; 0.05 s is under 1 % of a gait period.
+    pub added_mass_filter_s: f64,
 }
 
 impl Default for Sim {
     fn default() -> Self {
-        Self { dt_s: 0.005, substeps: 1, length_unit_m: 0.1 }
+        Self { dt_s: 0.005, substeps: 1, solver_iterations: 4, length_unit_m: 0.1, added_mass_filter_s: 0.05 }
     }
 }
 
@@ -461,6 +511,18 @@ impl Scenario {
 
         check("cable.lc_mm", self.cable.lc_mm, |v| v > 0.0 && v < 200.0, "(0, 200) mm")?;
         check("cable.lj_mm", self.cable.lj_mm, |v| v > 0.0 && v < 200.0, "(0, 200) mm")?;
+        check(
+            "cable.stiffness_n_per_mm",
+            self.cable.stiffness_n_per_mm,
+            |v| v > 0.0 && v <= 1e5,
+            "(0, 100000] N/mm",
+        )?;
+        check(
+            "cable.damping_n_s_per_m",
+            self.cable.damping_n_s_per_m,
+            |v| (0.0..=1e5).contains(&v),
+            "[0, 100000] N s/m",
+        )?;
 
         let body = &self.body;
         let range_allowed =
@@ -570,6 +632,18 @@ impl Scenario {
                 format!("{} is out of range: allowed 1 to 64", self.sim.substeps),
             ));
         }
+        if !(1..=64).contains(&self.sim.solver_iterations) {
+            return Err(SimError::scenario(
+                "sim.solver_iterations",
+                format!("{} is out of range: allowed 1 to 64", self.sim.solver_iterations),
+            ));
+        }
+        check(
+            "sim.added_mass_filter_s",
+            self.sim.added_mass_filter_s,
+            |v| (0.0..=10.0).contains(&v),
+            "[0, 10] s",
+        )?;
         check("sim.length_unit_m", self.sim.length_unit_m, |v| v > 0.0 && v <= 10.0, "(0, 10] m")?;
 
         let servo = &self.servo;
@@ -587,7 +661,24 @@ impl Scenario {
             |v| v > 0.0 && v <= 360.0,
             "(0, 360] deg",
         )?;
+        check(
+            "servo.backdrive_torque_nm",
+            servo.backdrive_torque_nm,
+            |v| v >= 0.0 && v < servo.stall_torque_nm,
+            "[0, servo.stall_torque_nm) N m",
+        )?;
         check("servo.overload_time_s", servo.overload_time_s, positive, "> 0 s")?;
+        check("servo.load_window_s", servo.load_window_s, |v| v > 0.0 && v <= 10.0, "(0, 10] s")?;
+        let window_steps = servo.load_window_s / self.sim.dt_s;
+        if (window_steps - window_steps.round()).abs() > 1e-6 {
+            return Err(SimError::scenario(
+                "servo.load_window_s",
+                format!(
+                    "{} s is not a whole number of physics steps of sim.dt_s = {} s",
+                    servo.load_window_s, self.sim.dt_s
+                ),
+            ));
+        }
 
         let fluid = &self.fluid;
         check("fluid.density_kg_m3", fluid.density_kg_m3, |v| v > 0.0 && v <= 20_000.0, "(0, 20000] kg/m^3")?;

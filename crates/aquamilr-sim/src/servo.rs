@@ -1,19 +1,47 @@
-//! One cable on its servo: a one-sided, rate- and force-limited position servo.
+//! One cable on its servo: a stiff, elastic cable in series with a rate- and force-limited
+//! position servo, that can only pull; written as a bounded velocity row that rapier solves with
+//! the contacts; and the registers the servo reports.
 //!
-//! The servo drives its pulley with effort `u = clamp((L - L_goal) / e_sat, -1, 1)` (positive
-//! reels in) along its torque-speed line: cable tension `T = T_s (u - v_in / v_0)`, with `v_in`
-//! the speed at which cable is reeled in, `v_0` the no-load speed and `T_s` the stall tension
-//! (stall torque / pulley radius). So it reels in at `v_0` unloaded and not at all at stall,
-//! and past stall it is back-driven and pays out. A cable can only pull: while the joint lies
-//! inside the cable's bound, or the law asks for a push, the cable is slack and the pulley
-//! moves freely at `v_0 u`. A taut cable follows the joint (`L = L(alpha)`, eq. 2), and its law
-//! is a joint-space spring-damper that rapier solves implicitly as a joint motor, bounded by
-//! `lever * T_s`: past it the servo yields and the cable pays out.
+//! The servo drives its pulley with effort `u = clamp((p - p_goal) / e_sat, -1, 1)` (`p` the
+//! cable length the pulley lets out; positive `u` reels in) along its torque-speed line: a
+//! pulley reeling in at speed `v` under tension `F` obeys `F = T_s (u - v / v_0)`, `T_s` the
+//! stall tension (stall torque / pulley radius) and `v_0` the no-load speed. Reeling in, a
+//! loaded servo is slower than an unloaded one; paid out under load (back-driven) it resists
+//! with the line's continuation (`F > T_s u`) plus its gearbox's back-drive friction `F_b`, and
+//! at rest it holds anything between `T_s u` and `T_s u + F_b`.
+//!
+//! The cable between the joint and the pulley is a stiff spring-damper (`k`, `c`): its stretch
+//! `s = L(alpha) - p` (eq. 2's length `L`) carries `F = k s + c s'` while positive; a cable
+//! with `s < 0` is slack and carries nothing, so it can only pull. Over a step of `dt`, with `q'`
+//! the joint's rate in the direction the cable pulls and `lambda = |dL/dalpha|` its lever,
+//! `s' = -lambda q' + v`, implicitly, so `F` is linear in `q'` (see [`ServoModel::cable_row`]):
+//! one bounded row of the velocity solve, `tau = clamp(c_row (V - alpha'), min, max)`, zero on
+//! the side it would push. A slack cable that the joint takes up within the step engages within
+//! that step. rapier solves the rows with the posts as joint motors with one-sided bounds (the
+//! vendored rapier's patch), and the tension read back is the impulse the solver applied.
+//!
+//! The cable's elasticity is real (a low-stretch braid still stretches a few percent at its
+//! break load) and it keeps the rows soft enough for rapier's Gauss-Seidel solver: a cable
+//! modelled as rigid makes every row as stiff as the servo's damping against link inertias a
+//! hundred times smaller, and the solve then needs tens of iterations to converge.
 
 use aquamilr_control::{CableGeometry, Side};
 
-/// Fraction of stall tension at which a servo counts as stalled for the overload timer.
+use crate::scenario::LoadSignal;
+
+/// Fraction of stall torque at which a servo counts as stalled for the overload timer.
 pub const STALL_FRACTION: f64 = 0.99;
+
+/// Tension guard on a back-driven servo, in stall tensions: the torque-speed line is followed
+/// into back-drive up to this (a numerical bound, not a property of the servo; a servo is never
+/// back-driven anywhere near it in a trial).
+const LINE_GUARD_STALLS: f64 = 10.0;
+
+/// Torque guard of the mechanical stop's row, N m (a numerical bound: the stop is stiff).
+const STOP_GUARD_NM: f64 = 1.0e3;
+
+/// Below this tension a cable counts as slack, N.
+const TAUT_TENSION_N: f64 = 1e-9;
 
 /// Parameters shared by all ten servos.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -26,6 +54,12 @@ pub struct ServoModel {
     pub no_load_speed_m_s: f64,
     /// Cable-length error at which the drive saturates, `e_sat`, m.
     pub saturation_error_m: f64,
+    /// Friction torque of the gearbox against being back-driven, at the shaft, N m.
+    pub backdrive_torque_nm: f64,
+    /// Stiffness of a cable between its anchors (with the links and pulley it pulls on), N/m.
+    pub cable_stiffness_n_per_m: f64,
+    /// Damping of a cable's stretch, N s/m.
+    pub cable_damping_n_s_per_m: f64,
     /// Time at stall before the overload shutdown, s.
     pub overload_time_s: f64,
 }
@@ -34,6 +68,11 @@ impl ServoModel {
     /// Stall tension `T_s`, N.
     pub fn stall_tension_n(&self) -> f64 {
         self.stall_torque_nm / self.pulley_radius_m
+    }
+
+    /// Back-drive friction as a cable tension `F_b`, N.
+    pub fn backdrive_tension_n(&self) -> f64 {
+        self.backdrive_torque_nm / self.pulley_radius_m
     }
 
     /// Drive effort for a cable of `length_m` and goal `goal_m` (positive reels in), in [-1, 1].
@@ -60,19 +99,28 @@ impl ServoModel {
     }
 }
 
-/// One cable's state.
+/// The direction a cable pulls alpha: -1 for the left cable (it bounds alpha from above), +1
+/// for the right one.
+pub fn pull_direction(side: Side) -> f64 {
+    match side {
+        Side::Left => -1.0,
+        Side::Right => 1.0,
+    }
+}
+
+/// One cable's state between steps.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CableState {
-    /// Cable length set by the pulley, m (equal to eq. 2 at the joint's angle while taut).
+    /// Cable length the pulley lets out, m: eq. 2's length at the joint's angle less the cable's
+    /// stretch while taut, more while slack.
     pub length_m: f64,
-    /// Taut (following the joint and able to pull) or slack.
+    /// Taut at the end of the last step (it pulled during it).
     pub taut: bool,
-    /// Tension in the last step, N.
+    /// Tension over the last step: the impulse the solver applied through the cable divided
+    /// by the step, N.
     pub tension_n: f64,
-    /// Drive effort in the last step, [-1, 1], positive reeling in.
+    /// Drive effort at the end of the last step, [-1, 1], positive reeling in.
     pub drive: f64,
-    /// Time held at stall so far, s.
-    pub stall_time_s: f64,
 }
 
 impl CableState {
@@ -80,223 +128,222 @@ impl CableState {
     /// `alpha_rad` allows, and taut if it is held at that bound.
     pub fn at_rest(geometry: &CableGeometry, side: Side, alpha_rad: f64, goal_m: f64) -> Self {
         let bound = geometry.length_m(side, alpha_rad);
-        Self {
-            length_m: goal_m.max(bound),
-            taut: goal_m <= bound,
-            tension_n: 0.0,
-            drive: 0.0,
-            stall_time_s: 0.0,
-        }
+        Self { length_m: goal_m.max(bound), taut: goal_m <= bound, tension_n: 0.0, drive: 0.0 }
     }
 
-    /// Servo shaft torque, N m.
+    /// Servo shaft torque over the last step, N m.
     pub fn shaft_torque_nm(&self, servo: &ServoModel) -> f64 {
         self.tension_n * servo.pulley_radius_m
     }
 }
 
-/// A taut cable's law about the joint for one step: generalized force on alpha
-/// `F = k (target - alpha) + c (target_speed - alpha_dot)`, pulling only in `direction`.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct CableLaw {
-    /// `k`, N m/rad.
-    pub stiffness_nm_per_rad: f64,
-    /// Where the spring is relaxed, rad.
-    pub target_rad: f64,
+/// A bounded velocity row on a joint's angle: the generalized force
+/// `tau = clamp(c (V - alpha'), min, max)` at the end of the step, solved implicitly.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct BoundedRow {
     /// `c`, N m s/rad.
     pub damping_nms_per_rad: f64,
-    /// Speed at which the damper is relaxed, rad/s.
-    pub target_speed_rad_s: f64,
-    /// The most torque the cable can apply (`lever * T_s`), N m.
-    pub max_torque_nm: f64,
-    /// The lever arm `|dL/dalpha|` it was linearised with, m.
-    pub lever_m: f64,
-    /// -1 if it pulls alpha down (left cable), +1 if up (right cable).
-    pub direction: f64,
+    /// `V`, rad/s.
+    pub target_rate_rad_s: f64,
+    /// Least generalized force, N m.
+    pub min_nm: f64,
+    /// Largest generalized force, N m.
+    pub max_nm: f64,
 }
 
-impl CableLaw {
-    /// The unclamped law at (`alpha_rad`, `rate_rad_s`), N m.
-    pub fn raw_torque_nm(&self, alpha_rad: f64, rate_rad_s: f64) -> f64 {
-        self.stiffness_nm_per_rad * (self.target_rad - alpha_rad)
-            + self.damping_nms_per_rad * (self.target_speed_rad_s - rate_rad_s)
+impl BoundedRow {
+    /// A row that applies nothing.
+    pub const IDLE: BoundedRow =
+        BoundedRow { damping_nms_per_rad: 1.0, target_rate_rad_s: 0.0, min_nm: 0.0, max_nm: 0.0 };
+
+    /// The generalized force at the end-of-step rate `rate_rad_s`, N m.
+    pub fn torque_nm(&self, rate_rad_s: f64) -> f64 {
+        (self.damping_nms_per_rad * (self.target_rate_rad_s - rate_rad_s)).clamp(self.min_nm, self.max_nm)
     }
 
-    /// The generalized force at (`alpha_rad`, `rate_rad_s`), within the cable's reach, N m.
-    pub fn torque_nm(&self, alpha_rad: f64, rate_rad_s: f64) -> f64 {
-        (self.raw_torque_nm(alpha_rad, rate_rad_s) * self.direction).clamp(0.0, self.max_torque_nm)
-            * self.direction
-    }
-
-    /// The cable tension that force means, N.
-    pub fn tension_n(&self, alpha_rad: f64, rate_rad_s: f64) -> f64 {
-        self.torque_nm(alpha_rad, rate_rad_s).abs() / self.lever_m
-    }
-}
-
-/// `+1` if the cable lengthens as alpha grows (left), `-1` if it shortens (right).
-fn length_slope(side: Side) -> f64 {
-    match side {
-        Side::Left => 1.0,
-        Side::Right => -1.0,
+    /// The same row clamped into `[min, max]`' bounds of a motor whose impulse `lambda` acts as
+    /// `-lambda / dt` on alpha (rapier's sign): the motor's force bounds are `[-max, -min]`.
+    pub fn motor_force_bounds_nm(&self) -> (f64, f64) {
+        (-self.max_nm, -self.min_nm)
     }
 }
 
 impl ServoModel {
-    /// The law of the cable for the step that starts with the joint at (`alpha_rad`,
-    /// `rate_rad_s`), if it is taut: it was taut after the last step, or the joint has just
-    /// reached it (a slack cable no longer than eq. 2 at alpha). A taut cable follows the joint.
-    pub fn engage(
-        &self,
-        geometry: &CableGeometry,
-        side: Side,
-        alpha_rad: f64,
-        rate_rad_s: f64,
-        goal_m: f64,
-        state: &mut CableState,
-    ) -> Option<CableLaw> {
-        let length = geometry.length_m(side, alpha_rad);
-        if !state.taut && state.length_m > length {
-            return None;
-        }
-        let _ = rate_rad_s;
-        state.length_m = length;
-        let slope = length_slope(side);
-        let lever = geometry.lever_arm_m(side, alpha_rad).max(1e-6);
+    /// The pulley's reel-in speed `v` when its cable pulls with `tension_n` and its drive effort
+    /// is `drive` (the line's no-load speed already corrected for the band, `no_load_m_s`):
+    /// the torque-speed line `v = v_0 (u - F / T_s)`, except that a pulling servo (`u > 0`) held
+    /// against more than `T_s u` is not paid out until the tension also beats the gearbox's
+    /// back-drive friction `F_b`, m/s.
+    fn pulley_speed_m_s(&self, drive: f64, tension_n: f64, no_load_m_s: f64) -> f64 {
         let stall = self.stall_tension_n();
-        let error = length - goal_m;
-        let drive = self.drive(length, goal_m);
-        state.taut = true;
-        let direction = -slope;
-        let damping = lever * lever * stall / self.no_load_speed_m_s;
-        let law = if error.abs() < self.saturation_error_m {
-            CableLaw {
-                stiffness_nm_per_rad: lever * lever * stall / self.saturation_error_m,
-                target_rad: alpha_rad + direction * error / lever,
-                damping_nms_per_rad: damping,
-                target_speed_rad_s: 0.0,
-                max_torque_nm: lever * stall,
-                lever_m: lever,
-                direction,
-            }
+        let held = stall * drive;
+        if drive <= 0.0 || tension_n <= held {
+            no_load_m_s * (drive - tension_n / stall)
+        } else if tension_n <= held + self.backdrive_tension_n() {
+            0.0
         } else {
-            CableLaw {
-                stiffness_nm_per_rad: 0.0,
-                target_rad: alpha_rad,
-                damping_nms_per_rad: damping,
-                target_speed_rad_s: direction * drive * self.no_load_speed_m_s / lever,
-                max_torque_nm: lever * stall,
-                lever_m: lever,
-                direction,
-            }
-        };
-        Some(law)
+            no_load_m_s * (drive - (tension_n - self.backdrive_tension_n()) / stall)
+        }
     }
 
-    /// Completes a step of `dt_s` that ended with the joint at (`alpha_rad`, `rate_rad_s`):
-    /// a taut cable takes its tension from its law (the same implicit end state rapier solved
-    /// for) and its length from the joint, and goes slack if that law would push; a slack one
-    /// moves freely towards its goal. Advances the overload timer.
-    #[allow(clippy::too_many_arguments)]
-    pub fn finish(
+    /// The line's no-load speed for a step of `dt_s` with the pulley at `length_m` and its goal at
+    /// `goal_m`: inside the drive's linear band the effort itself falls as the pulley reels in
+    /// (`u' = u - v dt / e_sat`, implicit Euler), which slows the pulley to
+    /// `v_0 / (1 + v_0 dt / e_sat)`, m/s.
+    fn step_no_load_m_s(&self, length_m: f64, goal_m: f64, dt_s: f64) -> f64 {
+        if (length_m - goal_m).abs() < self.saturation_error_m {
+            self.no_load_speed_m_s / (1.0 + self.no_load_speed_m_s * dt_s / self.saturation_error_m)
+        } else {
+            self.no_load_speed_m_s
+        }
+    }
+
+    /// The row of the `side` cable for a step of `dt_s` from the joint at `alpha_rad`, with its
+    /// pulley at `state.length_m` driving towards `goal_m`.
+    ///
+    /// The cable is a stiff spring-damper (`k`, `c`) between the joint and the pulley; its
+    /// stretch is `s = L(alpha) - p` (negative: slack). Over the step, with `q'` the joint's rate
+    /// in the pull direction and `lambda` the lever, `s' = -lambda q' + v` and the pulley reels
+    /// in at `v = v_0 (u - F / T_s)`; implicitly, `F = k s_n + (k dt + c) s'`, so
+    /// `F = [k s_n + K v_0 u - K lambda q'] / (1 + K v_0 / T_s)` with `K = k dt + c`. The row is
+    /// that force on the joint, zero where it would push.
+    pub fn cable_row(
         &self,
         geometry: &CableGeometry,
         side: Side,
-        law: Option<&CableLaw>,
         alpha_rad: f64,
-        rate_rad_s: f64,
         goal_m: f64,
+        state: &CableState,
         dt_s: f64,
-        state: &mut CableState,
-    ) {
-        match law {
-            Some(law) => {
-                let length = geometry.length_m(side, alpha_rad);
-                let pull = law.direction * law.raw_torque_nm(alpha_rad, rate_rad_s);
-                state.taut = pull > 0.0;
-                state.tension_n = (pull.min(law.max_torque_nm) / law.lever_m).max(0.0);
-                // A cable that would push has gone slack during the step: from the joint's
-                // length, its pulley moves on freely.
-                state.length_m = if state.taut { length } else { self.slack_length_m(length, goal_m, dt_s) };
-            }
-            None => {
-                state.length_m = self.slack_length_m(state.length_m, goal_m, dt_s);
-                state.tension_n = 0.0;
-            }
+    ) -> BoundedRow {
+        let lever = geometry.lever_arm_m(side, alpha_rad).max(1e-4);
+        let stretch = geometry.length_m(side, alpha_rad) - state.length_m;
+        let drive = self.drive(state.length_m, goal_m);
+        let no_load = self.step_no_load_m_s(state.length_m, goal_m, dt_s);
+        let stall = self.stall_tension_n();
+        let impulse_per_m = self.cable_stiffness_n_per_m * dt_s + self.cable_damping_n_s_per_m;
+        let pulley_give = 1.0 + impulse_per_m * no_load / stall;
+        let direction = pull_direction(side);
+        let pull_rate = (self.cable_stiffness_n_per_m * stretch + impulse_per_m * no_load * drive)
+            / (impulse_per_m * lever);
+        let bound = LINE_GUARD_STALLS * stall * lever;
+        BoundedRow {
+            damping_nms_per_rad: impulse_per_m * lever * lever / pulley_give,
+            target_rate_rad_s: direction * pull_rate,
+            min_nm: if direction > 0.0 { 0.0 } else { -bound },
+            max_nm: if direction > 0.0 { bound } else { 0.0 },
         }
+    }
+
+    /// Completes a step in which the cable pulled with `tension_n` (from the solver's impulse):
+    /// the pulley moves as its servo's line and back-drive friction say under that tension (a
+    /// slack cable's pulley moves freely to its goal, exactly), and the cable is taut if it
+    /// pulled.
+    pub fn finish(&self, goal_m: f64, tension_n: f64, dt_s: f64, state: &mut CableState) {
+        state.taut = tension_n > TAUT_TENSION_N;
+        state.tension_n = tension_n.max(0.0);
+        state.length_m = if state.taut {
+            let drive = self.drive(state.length_m, goal_m);
+            let no_load = self.step_no_load_m_s(state.length_m, goal_m, dt_s);
+            state.length_m - self.pulley_speed_m_s(drive, state.tension_n, no_load) * dt_s
+        } else {
+            self.slack_length_m(state.length_m, goal_m, dt_s)
+        };
         state.drive = self.drive(state.length_m, goal_m);
-        if state.tension_n >= STALL_FRACTION * self.stall_tension_n() {
-            state.stall_time_s += dt_s;
-        } else {
-            state.stall_time_s = 0.0;
-        }
     }
 }
 
-/// The combined law of a joint's taut cables and its sleeve, as one rapier joint motor:
-/// `F = K (P - alpha) - C alpha_dot` (K > 0) or `F = C (V - alpha_dot)` (K = 0), bounded by
-/// `max_torque_nm`. rapier solves it implicitly with the contacts, so a stiff servo is stable at
-/// a large step, and clamps it at the servo's capacity, so past stall the joint yields.
+/// The segments' mechanical stop at the end of the joint's range, as a row: a stiff spring and
+/// damper `k (s R - alpha) - c alpha'` on the side `s` the joint is on, pushing back only, solved
+/// implicitly (`alpha` at the end of the step), so it engages within the step the joint would
+/// pass the range in.
+pub fn stop_row(
+    stiffness_nm_per_rad: f64,
+    damping_nms_per_rad: f64,
+    range_rad: f64,
+    alpha_rad: f64,
+    dt_s: f64,
+) -> BoundedRow {
+    let side = if alpha_rad >= 0.0 { 1.0 } else { -1.0 };
+    let damping = damping_nms_per_rad + stiffness_nm_per_rad * dt_s;
+    BoundedRow {
+        damping_nms_per_rad: damping,
+        target_rate_rad_s: stiffness_nm_per_rad * (side * range_rad - alpha_rad) / damping,
+        min_nm: if side > 0.0 { -STOP_GUARD_NM } else { 0.0 },
+        max_nm: if side > 0.0 { 0.0 } else { STOP_GUARD_NM },
+    }
+}
+
+/// The registers of one servo, as the firmware reports them: means over the last complete
+/// averaging window.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct JointMotor {
-    /// K, N m/rad.
-    pub stiffness_nm_per_rad: f64,
-    /// P, rad.
-    pub target_rad: f64,
-    /// C, N m s/rad.
-    pub damping_nms_per_rad: f64,
-    /// V, rad/s.
-    pub target_speed_rad_s: f64,
-    /// Bound on |F|, N m.
-    pub max_torque_nm: f64,
+pub struct ServoRegisters {
+    /// Present Load: the shaft torque as a fraction of stall torque, in 0.1 % steps.
+    pub present_load: f64,
+    /// Present PWM: the drive effort, in steps of the PWM limit's 885.
+    pub present_pwm: f64,
+    /// Mean cable tension over the window, N.
+    pub tension_n: f64,
+    /// Time the servo has been held at stall so far, s.
+    pub stall_time_s: f64,
 }
 
-impl JointMotor {
-    /// Sums the taut cables' laws with the sleeve (a spring towards straight and a damper).
-    /// rapier's motor is exact implicit Euler only with a zero target speed when K > 0, so the
-    /// dampers' targets are folded into the spring's: `K (X - a) + C (V - a') = K (X + C V / K
-    /// - a) - C a'`. With no cable taut the bound is the sleeve's own, unlimited.
-    pub fn combine<'a>(
-        laws: impl IntoIterator<Item = &'a CableLaw>,
-        sleeve_stiffness_nm_per_rad: f64,
-        sleeve_damping_nms_per_rad: f64,
-    ) -> Self {
-        let (mut k, mut kx, mut c, mut cv) =
-            (sleeve_stiffness_nm_per_rad, 0.0, sleeve_damping_nms_per_rad, 0.0);
-        let mut max: Option<f64> = None;
-        for law in laws {
-            k += law.stiffness_nm_per_rad;
-            kx += law.stiffness_nm_per_rad * law.target_rad;
-            c += law.damping_nms_per_rad;
-            cv += law.damping_nms_per_rad * law.target_speed_rad_s;
-            max = Some(max.unwrap_or(0.0).max(law.max_torque_nm));
-        }
-        let max_torque_nm = max.unwrap_or(f64::MAX);
-        if k > 0.0 {
-            Self {
-                stiffness_nm_per_rad: k,
-                target_rad: (kx + cv) / k,
-                damping_nms_per_rad: c,
-                target_speed_rad_s: 0.0,
-                max_torque_nm,
-            }
-        } else if c > 0.0 {
-            Self {
-                stiffness_nm_per_rad: 0.0,
-                target_rad: 0.0,
-                damping_nms_per_rad: c,
-                target_speed_rad_s: cv / c,
-                max_torque_nm,
-            }
-        } else {
-            Self { max_torque_nm: 0.0, ..Self::default() }
+impl ServoRegisters {
+    /// The load the feedback controller reads, from the register `signal` names.
+    pub fn reading(&self, signal: LoadSignal) -> f64 {
+        match signal {
+            LoadSignal::PresentLoad => self.present_load,
+            LoadSignal::PresentPwm => self.present_pwm,
         }
     }
 
-    /// The generalized force at (`alpha_rad`, `rate_rad_s`), before the bound, N m.
-    pub fn torque_at_nm(&self, alpha_rad: f64, rate_rad_s: f64) -> f64 {
-        self.stiffness_nm_per_rad * (self.target_rad - alpha_rad)
-            + self.damping_nms_per_rad * (self.target_speed_rad_s - rate_rad_s)
+    /// Shaft torque over the window, N m.
+    pub fn shaft_torque_nm(&self, servo: &ServoModel) -> f64 {
+        self.tension_n * servo.pulley_radius_m
+    }
+}
+
+/// Resolution of Present Load: 0.1 % of maximum torque.
+pub const LOAD_STEP: f64 = 0.001;
+/// Resolution of Present PWM: one unit of the 885 that is full drive.
+pub const PWM_STEP: f64 = 1.0 / 885.0;
+
+/// `value` rounded to a whole number of `step`s.
+pub fn quantize(value: f64, step: f64) -> f64 {
+    (value / step).round() * step
+}
+
+/// A window's running sums for one servo.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct WindowSums {
+    /// Sum of tension times step, N s.
+    pub tension_impulse_n_s: f64,
+    /// Sum of drive effort times step, s.
+    pub drive_s: f64,
+    /// Time summed, s.
+    pub time_s: f64,
+}
+
+impl WindowSums {
+    /// Adds one step.
+    pub fn add(&mut self, state: &CableState, dt_s: f64) {
+        self.tension_impulse_n_s += state.tension_n * dt_s;
+        self.drive_s += state.drive * dt_s;
+        self.time_s += dt_s;
+    }
+
+    /// The registers at the end of this window, given the previous ones (for the stall timer).
+    pub fn close(&self, servo: &ServoModel, previous: &ServoRegisters) -> ServoRegisters {
+        let time = self.time_s.max(f64::MIN_POSITIVE);
+        let tension_n = self.tension_impulse_n_s / time;
+        let torque_fraction = tension_n * servo.pulley_radius_m / servo.stall_torque_nm;
+        let stalled = torque_fraction >= STALL_FRACTION;
+        ServoRegisters {
+            present_load: quantize(torque_fraction, LOAD_STEP),
+            present_pwm: quantize(self.drive_s / time, PWM_STEP),
+            tension_n,
+            stall_time_s: if stalled { previous.stall_time_s + self.time_s } else { 0.0 },
+        }
     }
 }
 
@@ -310,8 +357,15 @@ mod tests {
             pulley_radius_m: 0.00476,
             no_load_speed_m_s: 57.0 * std::f64::consts::TAU / 60.0 * 0.00476,
             saturation_error_m: 15.6f64.to_radians() * 0.00476,
+            backdrive_torque_nm: 0.05,
+            cable_stiffness_n_per_m: 1e5,
+            cable_damping_n_s_per_m: 20.0,
             overload_time_s: 1.0,
         }
+    }
+
+    fn taut(geometry: &CableGeometry, side: Side, alpha: f64) -> CableState {
+        CableState { length_m: geometry.length_m(side, alpha), taut: true, tension_n: 0.0, drive: 0.0 }
     }
 
     #[test]
@@ -319,6 +373,8 @@ mod tests {
         assert!((servo().stall_tension_n() - 294.117_647).abs() < 1e-5);
         // No-load cable speed: 57 rpm on a 4.76 mm pulley = 28.4 mm/s.
         assert!((servo().no_load_speed_m_s - 0.028_412).abs() < 1e-6);
+        // Back-drive friction 0.05 N m on 4.76 mm: 10.5 N.
+        assert!((servo().backdrive_tension_n() - 10.504_2).abs() < 1e-3);
     }
 
     #[test]
@@ -341,102 +397,119 @@ mod tests {
     }
 
     #[test]
-    fn taut_cable_law_is_the_torque_speed_line() {
-        let s = servo();
-        let geometry = CableGeometry::default();
-        let alpha = 0.3;
+    fn a_held_cable_row_is_the_cable_spring_against_the_servo_line() {
+        let (s, geometry, alpha, dt) = (servo(), CableGeometry::default(), 0.3, 0.005);
         let length = geometry.length_m(Side::Left, alpha);
-        // Goal 5 mm shorter: saturated reel-in; at rest the tension is stall tension.
-        let mut state =
-            CableState { length_m: length, taut: true, tension_n: 0.0, drive: 0.0, stall_time_s: 0.0 };
-        let law = s.engage(&geometry, Side::Left, alpha, 0.0, length - 0.005, &mut state).unwrap();
+        // Stretched by 0.1 mm, goal 5 mm shorter (saturated reel-in, u = 1).
+        let state = CableState { length_m: length - 0.0001, ..taut(&geometry, Side::Left, alpha) };
+        let row = s.cable_row(&geometry, Side::Left, alpha, length - 0.005, &state, dt);
         let lever = geometry.lever_arm_m(Side::Left, alpha);
-        assert!((law.tension_n(alpha, 0.0) - s.stall_tension_n()).abs() < 1e-9);
-        assert!(law.torque_nm(alpha, 0.0) < 0.0, "the left cable pulls alpha down");
-        // Moving at the no-load speed in the reel-in direction: no tension left.
-        let free_rate = -s.no_load_speed_m_s / lever;
-        assert!(law.tension_n(alpha, free_rate).abs() < 1e-9);
-        // Half way: half the stall tension.
-        assert!((law.tension_n(alpha, free_rate / 2.0) - s.stall_tension_n() / 2.0).abs() < 1e-6);
-    }
-
-    #[test]
-    fn a_cable_paying_out_faster_than_the_joint_goes_slack() {
-        let s = servo();
-        let geometry = CableGeometry::default();
-        let length = geometry.length_m(Side::Right, -0.2);
-        let mut state =
-            CableState { length_m: length, taut: true, tension_n: 10.0, drive: 0.0, stall_time_s: 0.0 };
-        // Goal 10 mm longer: the servo pays out at full speed; a joint at rest is left behind.
-        let law = s.engage(&geometry, Side::Right, -0.2, 0.0, length + 0.01, &mut state).unwrap();
-        s.finish(&geometry, Side::Right, Some(&law), -0.2, 0.0, length + 0.01, 0.005, &mut state);
-        assert!(!state.taut && state.tension_n == 0.0);
-        // A slack cable stays slack while the joint is inside its bound, and moves to its goal.
-        assert!(s.engage(&geometry, Side::Right, -0.2, 0.0, length + 0.01, &mut state).is_none());
-        s.finish(&geometry, Side::Right, None, -0.2, 0.0, length + 0.01, 0.005, &mut state);
-        assert!(state.length_m > length);
-    }
-
-    #[test]
-    fn linear_law_is_the_saturating_spring_of_the_position_loop() {
-        let s = servo();
-        let geometry = CableGeometry::default();
-        let alpha = -0.1;
-        let length = geometry.length_m(Side::Right, alpha);
-        // Goal 0.5 mm shorter than the cable: inside the band, drive = 0.5 mm / e_sat.
-        let mut state = CableState::at_rest(&geometry, Side::Right, alpha, length);
-        let law = s.engage(&geometry, Side::Right, alpha, 0.0, length - 0.0005, &mut state).unwrap();
-        let expected = s.stall_tension_n() * 0.0005 / s.saturation_error_m;
-        assert!((law.tension_n(alpha, 0.0) - expected).abs() < 1e-9);
-        assert!(law.torque_nm(alpha, 0.0) > 0.0, "the right cable pulls alpha up");
-        // Moving towards larger alpha shortens the right cable: the effort goes to speed.
-        assert!(law.tension_n(alpha, 0.01) < expected);
-    }
-
-    #[test]
-    fn combined_motor_reproduces_the_sum_of_laws_and_the_sleeve() {
-        let a = CableLaw {
-            stiffness_nm_per_rad: 100.0,
-            target_rad: 0.2,
-            damping_nms_per_rad: 4.0,
-            target_speed_rad_s: 0.0,
-            max_torque_nm: 6.0,
-            lever_m: 0.02,
-            direction: -1.0,
+        // Hand-computed: K = k dt + c, F = [k s + K v0 u - K lever q'] / (1 + K v0 / Ts).
+        let big_k = s.cable_stiffness_n_per_m * dt + s.cable_damping_n_s_per_m;
+        let give = 1.0 + big_k * s.no_load_speed_m_s / s.stall_tension_n();
+        let tension = |q_rate: f64| {
+            (s.cable_stiffness_n_per_m * 0.0001 + big_k * s.no_load_speed_m_s - big_k * lever * q_rate) / give
         };
-        let b = CableLaw {
-            stiffness_nm_per_rad: 0.0,
-            target_rad: 0.0,
-            damping_nms_per_rad: 3.0,
-            target_speed_rad_s: 0.5,
-            max_torque_nm: 5.0,
-            lever_m: 0.02,
-            direction: 1.0,
-        };
-        let motor = JointMotor::combine([&a, &b], 0.1, 0.01);
-        for (alpha, rate) in [(0.1, 0.0), (0.25, -0.3), (0.19, 0.4)] {
-            let sum = a.raw_torque_nm(alpha, rate) + b.raw_torque_nm(alpha, rate) - 0.1 * alpha - 0.01 * rate;
-            assert!((sum - motor.torque_at_nm(alpha, rate)).abs() < 1e-12);
+        // The left cable pulls alpha down: q' = -alpha'.
+        for rate in [0.0, 0.5, -0.5] {
+            let expected = tension(-rate).max(0.0) * lever;
+            assert!(
+                (row.torque_nm(rate) + expected).abs() < 1e-9,
+                "{rate}: {} vs {}",
+                row.torque_nm(rate),
+                -expected
+            );
         }
-        assert_eq!(motor.max_torque_nm, 6.0);
-        assert_eq!(JointMotor::combine([], 0.0, 0.0).max_torque_nm, 0.0);
-        assert_eq!(JointMotor::combine([], 0.1, 0.0).max_torque_nm, f64::MAX);
+        // Fast enough in the pull direction and the cable goes slack: it never pushes.
+        assert_eq!(row.torque_nm(-10.0), 0.0);
     }
 
     #[test]
-    fn stall_timer_runs_only_at_stall() {
+    fn a_rigid_cable_is_the_torque_speed_line() {
+        // As k grows (and c = 0) the row tends to the servo's own line, F = T_s (u - v / v_0),
+        // with v the joint's reel-in speed (u = 1: saturated).
+        let s = ServoModel { cable_stiffness_n_per_m: 1e12, cable_damping_n_s_per_m: 0.0, ..servo() };
+        let (geometry, alpha, dt) = (CableGeometry::default(), -0.2, 0.005);
+        let state = taut(&geometry, Side::Right, alpha);
+        let row = s.cable_row(&geometry, Side::Right, alpha, state.length_m - 0.005, &state, dt);
+        let lever = geometry.lever_arm_m(Side::Right, alpha);
+        let free = s.no_load_speed_m_s / lever;
+        for fraction in [0.0, 0.25, 0.5, 0.9] {
+            let expected = s.stall_tension_n() * (1.0 - fraction) * lever;
+            let got = row.torque_nm(fraction * free);
+            assert!((got / expected - 1.0).abs() < 1e-5, "{fraction}: {got} vs {expected}");
+        }
+    }
+
+    #[test]
+    fn a_slack_cable_engages_only_once_the_joint_takes_up_its_slack() {
+        let (s, geometry, alpha, dt) = (servo(), CableGeometry::default(), 0.2, 0.005);
+        let length = geometry.length_m(Side::Left, alpha) + 0.001;
+        let state = CableState { length_m: length, taut: false, tension_n: 0.0, drive: 0.0 };
+        // Goal = its length: no drive. 1 mm of slack: alpha may grow by 0.001 / lever within the
+        // step (less the damper's share) before the cable pulls.
+        let row = s.cable_row(&geometry, Side::Left, alpha, length, &state, dt);
+        let lever = geometry.lever_arm_m(Side::Left, alpha);
+        let big_k = s.cable_stiffness_n_per_m * dt + s.cable_damping_n_s_per_m;
+        let takes_up = s.cable_stiffness_n_per_m * 0.001 / (big_k * lever);
+        assert_eq!(row.torque_nm(0.99 * takes_up), 0.0);
+        assert!(row.torque_nm(1.01 * takes_up) < 0.0);
+    }
+
+    #[test]
+    fn the_pulley_reels_in_along_the_line_and_holds_against_back_drive_friction() {
+        let (s, dt) = (servo(), 0.005);
+        let stall = s.stall_tension_n();
+        let goal = 0.040;
+        let moved = |tension: f64| {
+            let mut state = CableState { length_m: 0.050, taut: true, tension_n: 0.0, drive: 0.0 };
+            s.finish(goal, tension, dt, &mut state);
+            0.050 - state.length_m
+        };
+        // u = 1 (10 mm long). Half stall: half the no-load speed.
+        assert!((moved(0.5 * stall) - 0.5 * s.no_load_speed_m_s * dt).abs() < 1e-12);
+        // Between stall and stall + F_b: held.
+        assert_eq!(moved(stall + 0.5 * s.backdrive_tension_n()), 0.0);
+        // Past it: paid out along the line shifted by F_b.
+        let over = 0.2 * stall;
+        assert!(
+            (moved(stall + s.backdrive_tension_n() + over) + over / stall * s.no_load_speed_m_s * dt).abs()
+                < 1e-12
+        );
+        // A slack cable's pulley moves freely (saturated: v_0).
+        assert!((moved(0.0) - s.no_load_speed_m_s * dt).abs() < 1e-12);
+    }
+
+    #[test]
+    fn the_stop_pushes_back_only_past_the_range() {
+        let (range, dt) = (1.4, 0.005);
+        let row = stop_row(500.0, 2.0, range, 1.3, dt);
+        // Arriving within the step: 0.1 rad away, so up to 0.1 / dt (less the damper's share).
+        assert_eq!(row.torque_nm(10.0), 0.0);
+        assert!(row.torque_nm(30.0) < 0.0);
+        // Past the range it pushes back even at rest.
+        assert!(stop_row(500.0, 2.0, range, -1.45, dt).torque_nm(0.0) > 0.0);
+    }
+
+    #[test]
+    fn registers_are_window_means_and_the_stall_timer_runs_only_at_stall() {
         let s = servo();
-        let geometry = CableGeometry::default();
-        let alpha = 0.3;
-        let length = geometry.length_m(Side::Left, alpha);
-        let mut state =
-            CableState { length_m: length, taut: true, tension_n: 0.0, drive: 0.0, stall_time_s: 0.0 };
-        let law = s.engage(&geometry, Side::Left, alpha, 0.0, length - 0.01, &mut state).unwrap();
-        s.finish(&geometry, Side::Left, Some(&law), alpha, 0.0, length - 0.01, 0.005, &mut state);
-        s.finish(&geometry, Side::Left, Some(&law), alpha, 0.0, length - 0.01, 0.005, &mut state);
-        assert!((state.stall_time_s - 0.01).abs() < 1e-15);
-        assert_eq!(state.drive, 1.0);
-        s.finish(&geometry, Side::Left, None, alpha, 0.0, length - 0.01, 0.005, &mut state);
-        assert_eq!(state.stall_time_s, 0.0);
+        let mut sums = WindowSums::default();
+        let stalled = CableState { length_m: 0.05, taut: true, tension_n: s.stall_tension_n(), drive: 1.0 };
+        for _ in 0..10 {
+            sums.add(&stalled, 0.005);
+        }
+        let first = sums.close(&s, &ServoRegisters::default());
+        assert!((first.present_load - 1.0).abs() < 1e-12 && (first.present_pwm - 1.0).abs() < 1e-12);
+        assert!((first.stall_time_s - 0.05).abs() < 1e-12);
+        let second = sums.close(&s, &first);
+        assert!((second.stall_time_s - 0.1).abs() < 1e-12);
+        let mut idle = WindowSums::default();
+        idle.add(&CableState { tension_n: 0.3 * s.stall_tension_n(), drive: 0.3333, ..stalled }, 0.05);
+        let relaxed = idle.close(&s, &second);
+        assert_eq!(relaxed.stall_time_s, 0.0);
+        assert!((relaxed.present_load - 0.3).abs() < 1e-12);
+        // 0.3333 of 885 is 295 PWM units.
+        assert!((relaxed.present_pwm - 295.0 / 885.0).abs() < 1e-12);
     }
 }

@@ -14,7 +14,7 @@ use crate::body::{Pose2, centred_poses};
 use crate::error::SimError;
 use crate::model::Model;
 use crate::record::{Outcome, TickRecord, TickSink, TrialResult};
-use crate::scenario::{LoadSignal, SEGMENT_COUNT};
+use crate::scenario::SEGMENT_COUNT;
 use crate::seed::{Stream, rng};
 use crate::world::World;
 
@@ -29,13 +29,11 @@ pub struct Start {
 
 /// Whether the hull at `poses` keeps `clearance_m` from every post.
 pub fn clear_of_posts(model: &Model, poses: &[Pose2; SEGMENT_COUNT], clearance_m: f64) -> bool {
-    let radius = model.scenario.body.width_m / 2.0;
     let post = Ball::new(model.post_radius_m());
-    poses.iter().zip(&model.segments).all(|(pose, segment)| {
-        let half = (segment.length_m / 2.0 - radius).max(0.0);
-        let hull = Capsule::new_x(half, radius);
+    poses.iter().zip(&model.segments).zip(&model.hull).all(|((pose, segment), hull)| {
+        let hull = Capsule::new(Vector::new(hull.back_m, 0.0), Vector::new(hull.front_m, 0.0), hull.radius_m);
         let at = Pose::new(Vector::new(pose.x_m, pose.y_m), pose.heading_rad);
-        let reach = segment.length_m / 2.0 + radius + model.post_radius_m() + clearance_m;
+        let reach = segment.length_m / 2.0 + hull.radius + model.post_radius_m() + clearance_m;
         model.posts_m.iter().all(|centre| {
             if (centre[0] - pose.x_m).hypot(centre[1] - pose.y_m) > reach {
                 return true;
@@ -87,24 +85,18 @@ impl<'a> SimRobot<'a> {
             self.world.step(self.model);
         }
     }
-
-    fn load_fraction(&self, side_state: &crate::servo::CableState) -> f64 {
-        match self.model.scenario.compliance.load_signal {
-            LoadSignal::DriveEffort => side_state.drive,
-            LoadSignal::Tension => side_state.tension_n / self.model.servo.stall_tension_n(),
-        }
-    }
 }
 
 impl CableActuator for SimRobot<'_> {
     type Error = Infallible;
 
     fn read(&mut self) -> Result<RobotReading, Infallible> {
-        let cables = self.world.cables();
+        let (cables, registers) = (self.world.cables(), self.world.registers());
+        let signal = self.model.scenario.compliance.load_signal;
         Ok(std::array::from_fn(|j| {
-            CablePair::from_fn(|side| {
-                let state = cables[j].get(side);
-                ServoReading { cable_length_m: state.length_m, load_fraction: self.load_fraction(state) }
+            CablePair::from_fn(|side| ServoReading {
+                cable_length_m: cables[j].get(side).length_m,
+                load_fraction: registers[j].get(side).reading(signal),
             })
         }))
     }
@@ -177,7 +169,7 @@ fn tick_record(
 ) -> TickRecord {
     let segments = world.segment_poses();
     let joints = world.joint_state();
-    let cables = world.cables();
+    let (cables, registers) = (world.cables(), world.registers());
     TickRecord {
         t_s: tick.t_s,
         head: segments[0],
@@ -187,7 +179,10 @@ fn tick_record(
         g: tick.g,
         goal_m: tick.goals_m,
         cable_m: std::array::from_fn(|j| cables[j].map(|c| c.length_m)),
-        shaft_torque_nm: std::array::from_fn(|j| cables[j].map(|c| c.shaft_torque_nm(&model.servo))),
+        tension_n: std::array::from_fn(|j| registers[j].map(|r| r.tension_n)),
+        shaft_torque_nm: std::array::from_fn(|j| registers[j].map(|r| r.shaft_torque_nm(&model.servo))),
+        present_load: std::array::from_fn(|j| registers[j].map(|r| r.present_load)),
+        present_pwm: std::array::from_fn(|j| registers[j].map(|r| r.present_pwm)),
         load: std::array::from_fn(|j| reading[j].map(|r| r.load_fraction)),
         contact_force_n: world.take_mean_contact_force_n(),
     }

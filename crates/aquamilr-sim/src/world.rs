@@ -2,13 +2,18 @@
 //! cable servo pair on every joint, the water on every segment, and fixed posts.
 //!
 //! One step of `dt`:
-//! 1. each taut cable's servo law, with the sleeve's spring and damper, becomes the joint's
-//!    rapier motor: solved implicitly with the contacts (a stiff servo is stable at a large
-//!    step) and bounded by the servo's capacity (past stall the joint yields);
-//! 2. drag and the along-axis added-mass correction are applied to every segment;
+//! 1. every joint gets three bounded velocity rows ([`BoundedRow`]): its left and its right
+//!    cable (each an elastic cable in series with its servo, pulling one way only), and the
+//!    mechanical stop at the end of its range. Each row is a
+//!    rapier joint motor with one-sided bounds (vendored patch) on its own impulse joint
+//!    between the two segments, warm-started from the force it applied in the last step.
+//!    rapier solves the rows with the pins and the posts, implicitly;
+//! 2. drag, the along-axis added-mass correction and the sleeve's spring and damper are
+//!    applied to every segment;
 //! 3. rapier integrates;
-//! 4. each taut cable's tension is read back from its law at the new state, a cable whose law
-//!    would push goes slack, slack cables move freely, overload timers advance.
+//! 4. each cable's tension is read back from the impulse the solver applied through its row
+//!    over the step, every pulley moves as its servo's line and back-drive friction say under
+//!    that tension, and the servos' register windows accumulate.
 //!
 //! The joints are impulse joints (maximal coordinates, warm-started): each body keeps its own
 //! momentum, and joint and contact impulses are equal and opposite, so the body's momentum
@@ -19,9 +24,12 @@
 //! Added mass: the sideways added mass (and its rotational part) is carried in each segment's
 //! own mass and inertia, which is stable however large it is; rapier's mass is isotropic, so
 //! along the axis the segment is then too heavy by `m_lateral - m_axial`, and that difference
-//! is corrected by a force from the previous step's axial acceleration. That lagged force is
-//! smaller than the inertia it acts on (`(m_lat - m_ax) / (m + m_lat) < 1`), so it cannot
-//! diverge, unlike a lagged force for the whole added mass once it exceeds the body's mass.
+//! is corrected by a force from the axial acceleration of the steps before, low-passed over
+//! `sim.added_mass_filter_s`. For a free segment the lagged force is smaller than the inertia it
+//! acts on (`(m_lat - m_ax) / (m + m_lat) < 1`), so it cannot diverge, unlike a lagged force for
+//! the whole added mass once it exceeds the body's mass; in the jointed chain a servo held past
+//! stall was measured to excite a step-to-step oscillation of the unfiltered correction, which
+//! the low-pass removes (its 0.05 s is under 1 % of a gait period).
 
 use aquamilr_control::{CableGoals, CablePair, JOINT_COUNT, Side};
 use rapier2d_f64::prelude::*;
@@ -29,21 +37,46 @@ use rapier2d_f64::prelude::*;
 use crate::body::Pose2;
 use crate::model::Model;
 use crate::scenario::SEGMENT_COUNT;
-use crate::servo::{CableLaw, CableState, JointMotor};
+use crate::servo::{BoundedRow, CableState, ServoRegisters, WindowSums, stop_row};
 
 /// Collision group of the body's segments (they collide with posts only).
 const BODY_GROUP: Group = Group::GROUP_1;
 /// Collision group of the posts.
 const POST_GROUP: Group = Group::GROUP_2;
 
+/// The rows of one joint, in the order of its impulse joints.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+struct JointRows {
+    /// The pin's own motor: the mechanical stop.
+    stop: BoundedRow,
+    left: BoundedRow,
+    right: BoundedRow,
+}
+
+/// Impulse joints per pin: the pin (with the stop), the left cable, the right cable.
+const ROWS: usize = 3;
+
+impl JointRows {
+    fn all(&self) -> [&BoundedRow; ROWS] {
+        [&self.stop, &self.left, &self.right]
+    }
+}
+
 /// A trial's world and every piece of state that changes in it.
 pub struct World {
     physics: PhysicsWorld,
     segments: [RigidBodyHandle; SEGMENT_COUNT],
-    joints: [ImpulseJointHandle; JOINT_COUNT],
+    /// Per joint: the pin (with the stop's motor), the left cable, the right cable.
+    joints: [[ImpulseJointHandle; ROWS]; JOINT_COUNT],
     cables: [CablePair<CableState>; JOINT_COUNT],
     goals_m: CableGoals,
-    laws: [CablePair<Option<CableLaw>>; JOINT_COUNT],
+    rows: [JointRows; JOINT_COUNT],
+    /// The generalized force each row applied in the last step, N m (the warm start of the next).
+    row_torque_nm: [[f64; ROWS]; JOINT_COUNT],
+    window: [CablePair<WindowSums>; JOINT_COUNT],
+    registers: [CablePair<ServoRegisters>; JOINT_COUNT],
+    window_steps: usize,
+    steps_in_window: usize,
     axial_accel_m_s2: [f64; SEGMENT_COUNT],
     external_joint_torque_nm: [f64; JOINT_COUNT],
     joint_rate_rad_s: [f64; JOINT_COUNT],
@@ -77,11 +110,11 @@ impl World {
         let parameters = &mut physics.integration_parameters;
         parameters.dt = model.dt_s();
         parameters.num_solver_iterations = scenario.sim.substeps;
+        parameters.num_internal_pgs_iterations = scenario.sim.solver_iterations;
         parameters.length_unit = scenario.sim.length_unit_m;
         parameters.warmstart_joints = true;
 
         let lattice = &scenario.lattice;
-        let radius = scenario.body.width_m / 2.0;
         let segments: [RigidBodyHandle; SEGMENT_COUNT] = std::array::from_fn(|k| {
             let segment = &model.segments[k];
             let added_mass = segment.fluid.lateral_added_mass_kg;
@@ -93,11 +126,20 @@ impl World {
                     segment.inertia_kg_m2 + segment.fluid.added_inertia_kg_m2(),
                 ))
                 .can_sleep(false);
-            let collider = ColliderBuilder::capsule_x((segment.length_m / 2.0 - radius).max(0.0), radius)
-                .density(0.0)
-                .friction(lattice.friction)
-                .restitution(lattice.restitution)
-                .collision_groups(InteractionGroups::new(BODY_GROUP, POST_GROUP, InteractionTestMode::And));
+            let hull = &model.hull[k];
+            let collider = ColliderBuilder::capsule_from_endpoints(
+                Vector::new(hull.back_m, 0.0),
+                Vector::new(hull.front_m, 0.0),
+                hull.radius_m,
+            )
+            .density(0.0)
+            .friction(lattice.friction)
+            .restitution(lattice.restitution)
+            .collision_groups(InteractionGroups::new(
+                BODY_GROUP,
+                POST_GROUP,
+                InteractionTestMode::And,
+            ));
             physics.insert(body, collider).0
         });
         for centre in &model.posts_m {
@@ -109,13 +151,23 @@ impl World {
             physics.insert_collider(post, None);
         }
 
-        let joints: [ImpulseJointHandle; JOINT_COUNT] = std::array::from_fn(|j| {
-            let joint = RevoluteJointBuilder::new()
+        let joints: [[ImpulseJointHandle; ROWS]; JOINT_COUNT] = std::array::from_fn(|j| {
+            let (ahead, behind) = (segments[j], segments[j + 1]);
+            let pin = RevoluteJointBuilder::new()
                 .local_anchor1(Vector::new(-model.segments[j].length_m / 2.0, 0.0))
                 .local_anchor2(Vector::new(model.segments[j + 1].length_m / 2.0, 0.0))
                 .motor_model(MotorModel::ForceBased)
                 .contacts_enabled(false);
-            physics.insert_impulse_joint(segments[j], segments[j + 1], joint)
+            let pin = physics.insert_impulse_joint(ahead, behind, pin);
+            let rows = std::array::from_fn::<_, 2, _>(|_| {
+                let row = GenericJointBuilder::new(JointAxesMask::empty())
+                    .local_anchor1(Vector::new(-model.segments[j].length_m / 2.0, 0.0))
+                    .local_anchor2(Vector::new(model.segments[j + 1].length_m / 2.0, 0.0))
+                    .motor_model(JointAxis::AngX, MotorModel::ForceBased)
+                    .contacts_enabled(false);
+                physics.insert_impulse_joint(ahead, behind, row)
+            });
+            [pin, rows[0], rows[1]]
         });
 
         let cables = std::array::from_fn(|j| {
@@ -123,13 +175,19 @@ impl World {
                 CableState::at_rest(&model.geometry, side, alpha_rad[j], *goals_m[j].get(side))
             })
         });
+        let window_steps = (scenario.servo.load_window_s / model.dt_s()).round().max(1.0) as usize;
         Self {
             physics,
             segments,
             joints,
             cables,
             goals_m: *goals_m,
-            laws: [CablePair::default(); JOINT_COUNT],
+            rows: [JointRows::default(); JOINT_COUNT],
+            row_torque_nm: [[0.0; ROWS]; JOINT_COUNT],
+            window: [CablePair::default(); JOINT_COUNT],
+            registers: [CablePair::default(); JOINT_COUNT],
+            window_steps,
+            steps_in_window: 0,
             axial_accel_m_s2: [0.0; SEGMENT_COUNT],
             external_joint_torque_nm: [0.0; JOINT_COUNT],
             joint_rate_rad_s: [0.0; JOINT_COUNT],
@@ -150,14 +208,27 @@ impl World {
         self.goals_m = *goals_m;
     }
 
-    /// Every cable's state.
+    /// Every cable's state after the last step.
     pub fn cables(&self) -> &[CablePair<CableState>; JOINT_COUNT] {
         &self.cables
     }
 
+    /// Every servo's registers: means over the last complete averaging window
+    /// (`servo.load_window_s`), and the stall timer.
+    pub fn registers(&self) -> &[CablePair<ServoRegisters>; JOINT_COUNT] {
+        &self.registers
+    }
+
+    /// The generalized force each cable applied on its joint's alpha over the last step, as the
+    /// solver applied it, N m: never positive for a left cable (it can only pull alpha down),
+    /// never negative for a right one.
+    pub fn cable_torques_nm(&self) -> [CablePair<f64>; JOINT_COUNT] {
+        std::array::from_fn(|j| CablePair { left: self.row_torque_nm[j][1], right: self.row_torque_nm[j][2] })
+    }
+
     /// The largest time any servo has been held at stall, s.
     pub fn longest_stall_s(&self) -> f64 {
-        self.cables
+        self.registers
             .iter()
             .flat_map(|pair| [pair.left.stall_time_s, pair.right.stall_time_s])
             .fold(0.0, f64::max)
@@ -225,40 +296,51 @@ impl World {
     /// Advances one physics step.
     pub fn step(&mut self, model: &Model) {
         let dt = model.dt_s();
+        // The solver's own step: a motor's impulse is per substep.
+        let dt_solver = dt / model.scenario.sim.substeps as f64;
         // The body is read once before rapier's step and once after.
         let poses = self.segment_poses();
-        let joints =
-            JointState { angle_rad: Self::joint_angles_rad(&poses), rate_rad_s: self.joint_rate_rad_s };
-        let sleeve = &model.scenario.body;
+        let angles = Self::joint_angles_rad(&poses);
+        let body = &model.scenario.body;
+        let mut joint_torque = self.external_joint_torque_nm;
         for j in 0..JOINT_COUNT {
-            let (alpha, rate) = (joints.angle_rad[j], joints.rate_rad_s[j]);
+            let alpha = angles[j];
             let goals = self.goals_m[j];
-            let cables = &mut self.cables[j];
-            let laws = CablePair::from_fn(|side| {
-                model.servo.engage(&model.geometry, side, alpha, rate, *goals.get(side), cables.get_mut(side))
-            });
-            let stop = mechanical_stop(&model.scenario.body, model.joint_range_rad, alpha, rate, dt);
-            let motor = JointMotor::combine(
-                laws.left.iter().chain(laws.right.iter()).chain(stop.iter()),
-                sleeve.sleeve_stiffness_nm_per_rad,
-                sleeve.sleeve_damping_nms_per_rad,
-            );
-            self.laws[j] = laws;
-            let joint =
-                &mut self.physics.impulse_joints.get_mut(self.joints[j], false).expect("joint exists").data;
-            if motor.max_torque_nm > 0.0 {
+            let cables = &self.cables[j];
+            let rows = JointRows {
+                stop: stop_row(
+                    body.stop_stiffness_nm_per_rad,
+                    body.stop_damping_nms_per_rad,
+                    model.joint_range_rad,
+                    alpha,
+                    dt,
+                ),
+                left: model.servo.cable_row(&model.geometry, Side::Left, alpha, goals.left, &cables.left, dt),
+                right: model.servo.cable_row(
+                    &model.geometry,
+                    Side::Right,
+                    alpha,
+                    goals.right,
+                    &cables.right,
+                    dt,
+                ),
+            };
+            // The sleeve: a weak spring towards straight and a damper, explicit.
+            joint_torque[j] += -body.sleeve_stiffness_nm_per_rad * alpha
+                - body.sleeve_damping_nms_per_rad * self.joint_rate_rad_s[j];
+            for (k, (row, handle)) in rows.all().into_iter().zip(self.joints[j]).enumerate() {
+                let (least, most) = row.motor_force_bounds_nm();
+                let joint =
+                    &mut self.physics.impulse_joints.get_mut(handle, false).expect("joint exists").data;
                 joint
-                    .set_motor(
-                        JointAxis::AngX,
-                        motor.target_rad,
-                        motor.target_speed_rad_s,
-                        motor.stiffness_nm_per_rad,
-                        motor.damping_nms_per_rad,
-                    )
-                    .set_motor_max_force(JointAxis::AngX, motor.max_torque_nm);
-            } else {
-                joint.motor_axes.remove(JointAxesMask::ANG_X);
+                    .set_motor(JointAxis::AngX, 0.0, row.target_rate_rad_s, 0.0, row.damping_nms_per_rad)
+                    .set_motor_force_bounds(JointAxis::AngX, least, most);
+                // Warm start from the force the row applied last step, within this step's bounds:
+                // a row that switches on, off or moves its bounds starts where it physically was.
+                joint.motors[JointAxis::AngX as usize].impulse =
+                    (-self.row_torque_nm[j][k]).clamp(least, most) * dt_solver;
             }
+            self.rows[j] = rows;
         }
 
         let velocities_before = self.segment_velocities();
@@ -276,10 +358,10 @@ impl World {
             // A torque about joint j is +torque on the segment behind it, -torque on the one ahead.
             let mut torque = drag.torque_nm;
             if k > 0 {
-                torque += self.external_joint_torque_nm[k - 1];
+                torque += joint_torque[k - 1];
             }
             if k < JOINT_COUNT {
-                torque -= self.external_joint_torque_nm[k];
+                torque -= joint_torque[k];
             }
             let body = &mut self.physics.bodies[self.segments[k]];
             body.reset_forces(false);
@@ -298,22 +380,38 @@ impl World {
         self.time_s += dt;
 
         let after = self.segment_poses();
-        let angles = Self::joint_angles_rad(&after);
-        self.joint_rate_rad_s = std::array::from_fn(|j| (angles[j] - joints.angle_rad[j]) / dt);
-        let joints = JointState { angle_rad: angles, rate_rad_s: self.joint_rate_rad_s };
+        let angles_after = Self::joint_angles_rad(&after);
+        self.joint_rate_rad_s = std::array::from_fn(|j| (angles_after[j] - angles[j]) / dt);
         for j in 0..JOINT_COUNT {
+            // The generalized force each row applied over the step: the motor's impulse acts as
+            // -impulse / dt on alpha.
+            self.row_torque_nm[j] = std::array::from_fn(|k| {
+                let data = &self.physics.impulse_joints.get(self.joints[j][k]).expect("joint exists").data;
+                -data.motors[JointAxis::AngX as usize].impulse / dt_solver
+            });
+            let [_, left_nm, right_nm] = self.row_torque_nm[j];
+            let alpha = angles[j];
+            let lever = |side| model.geometry.lever_arm_m(side, alpha).max(1e-4);
+            let tension = CablePair {
+                left: (-left_nm).max(0.0) / lever(Side::Left),
+                right: right_nm.max(0.0) / lever(Side::Right),
+            };
             for side in Side::BOTH {
-                model.servo.finish(
-                    &model.geometry,
-                    side,
-                    self.laws[j].get(side).as_ref(),
-                    joints.angle_rad[j],
-                    joints.rate_rad_s[j],
-                    *self.goals_m[j].get(side),
-                    dt,
-                    self.cables[j].get_mut(side),
-                );
+                let cable = self.cables[j].get_mut(side);
+                model.servo.finish(*self.goals_m[j].get(side), *tension.get(side), dt, cable);
+                self.window[j].get_mut(side).add(cable, dt);
             }
+        }
+        self.steps_in_window += 1;
+        if self.steps_in_window == self.window_steps {
+            for j in 0..JOINT_COUNT {
+                for side in Side::BOTH {
+                    let registers = self.registers[j].get_mut(side);
+                    *registers = self.window[j].get(side).close(&model.servo, registers);
+                }
+            }
+            self.window = [CablePair::default(); JOINT_COUNT];
+            self.steps_in_window = 0;
         }
         self.segment_velocity = std::array::from_fn(|k| {
             let turn = wrap_angle(after[k].heading_rad - poses[k].heading_rad);
@@ -322,8 +420,8 @@ impl World {
         for k in 0..SEGMENT_COUNT {
             let axis = poses[k].axis();
             let (before, after) = (velocities_before[k].0, self.segment_velocity[k].0);
-            self.axial_accel_m_s2[k] =
-                ((after[0] - before[0]) * axis[0] + (after[1] - before[1]) * axis[1]) / dt;
+            let accel = ((after[0] - before[0]) * axis[0] + (after[1] - before[1]) * axis[1]) / dt;
+            self.axial_accel_m_s2[k] += model.added_mass_blend * (accel - self.axial_accel_m_s2[k]);
         }
         let impulse: f64 = self
             .physics
@@ -341,31 +439,4 @@ impl World {
 fn wrap_angle(angle: f64) -> f64 {
     let wrapped = (angle + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU) - std::f64::consts::PI;
     if wrapped == -std::f64::consts::PI { std::f64::consts::PI } else { wrapped }
-}
-
-/// The segments' mechanical stop at the end of the joint's range, as a law on alpha: a stiff
-/// spring and damper pushing back once the joint is at (or will pass within the step) its
-/// range. It joins the joint's motor, so rapier solves it implicitly with the cables; rapier's
-/// own joint limits were measured to let the joint overshoot its range by up to 45 deg here.
-fn mechanical_stop(
-    body: &crate::scenario::Body,
-    range_rad: f64,
-    alpha_rad: f64,
-    rate_rad_s: f64,
-    dt_s: f64,
-) -> Option<CableLaw> {
-    let side = alpha_rad.signum();
-    if (alpha_rad + rate_rad_s * dt_s).abs() < range_rad {
-        return None;
-    }
-    let beyond = alpha_rad.abs() >= range_rad;
-    Some(CableLaw {
-        stiffness_nm_per_rad: if beyond { body.stop_stiffness_nm_per_rad } else { 0.0 },
-        target_rad: side * range_rad,
-        damping_nms_per_rad: body.stop_damping_nms_per_rad,
-        target_speed_rad_s: 0.0,
-        max_torque_nm: f64::MAX,
-        lever_m: 1.0,
-        direction: -side,
-    })
 }

@@ -20,6 +20,7 @@
 //! ```
 
 pub mod claims;
+pub mod convergence;
 pub mod definition;
 pub mod error;
 pub mod record;

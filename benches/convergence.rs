@@ -1,0 +1,124 @@
+//! Time-step convergence of the paper's experiments: each case below runs its sweep's own trial
+//! seeds at the default step and at the step divided by `--factor` (default 4), and the table
+//! says whether the outcome counts agree within their Wilson 95 % intervals and the mean load
+//! reading within 10 %. Run it with `benches/convergence.sh` (or
+//! `cargo bench -p aquamilr-cli --bench convergence -- [--trials N] [--factor F] [--jobs N]`).
+
+use std::path::Path;
+
+use aquamilr_sweep::convergence::{Comparison, LOAD_FLOOR, LOAD_TOLERANCE, LOADED_FRACTION};
+use aquamilr_sweep::trial_seed;
+
+/// A case: its label, a sweep file and the grid values that pick one of its configurations.
+type Case = (&'static str, &'static str, &'static [(&'static str, f64)]);
+
+/// The cases of issue 8: the controller experiment, the G sweep's low and reference G, and the
+/// top of the omega sweep.
+const CASES: &[Case] = &[
+    ("controller, fixed G = 1", "controller.json", &[("compliance.feedback", 0.0)]),
+    ("controller, feedback", "controller.json", &[("compliance.feedback", 1.0)]),
+    ("G sweep, G = 0", "g_sweep.json", &[("compliance.g", 0.0)]),
+    ("G sweep, G = 0.25", "g_sweep.json", &[("compliance.g", 0.25)]),
+    ("G sweep, G = 1", "g_sweep.json", &[("compliance.g", 1.0)]),
+    ("omega sweep, 0.15 Hz", "omega_sweep.json", &[("gait.temporal_freq_hz", 0.15)]),
+];
+
+fn value_of(value: &serde_json::Value) -> f64 {
+    value.as_f64().or_else(|| value.as_bool().map(|b| if b { 1.0 } else { 0.0 })).unwrap_or(f64::NAN)
+}
+
+fn argument(args: &[String], name: &str) -> Option<usize> {
+    args.iter().position(|a| a == name).and_then(|k| args.get(k + 1)).and_then(|v| v.parse().ok())
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let trials = argument(&args, "--trials").unwrap_or(30);
+    let factor = argument(&args, "--factor").unwrap_or(4);
+    let jobs = argument(&args, "--jobs").unwrap_or(0);
+    let only: Option<String> = args.iter().position(|a| a == "--only").and_then(|k| args.get(k + 1)).cloned();
+    // --set KEY=VALUE (repeatable): overrides applied to every case's scenario.
+    let sets: Vec<(String, serde_json::Value)> = args
+        .iter()
+        .enumerate()
+        .filter(|(_, a)| *a == "--set")
+        .filter_map(|(k, _)| args.get(k + 1))
+        .map(|kv| {
+            let (key, value) = kv.split_once('=').expect("--set KEY=VALUE");
+            (key.to_string(), serde_json::from_str(value).unwrap_or(serde_json::Value::String(value.into())))
+        })
+        .collect();
+    let sweeps = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/sweeps");
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(jobs).build().expect("worker threads start");
+    println!(
+        "| case | dt (ms) | traversed | jammed | motor failures | timeouts | mean speed (m/s) | mean load | ticks >= {LOADED_FRACTION} T | outcomes agree | load within {:.0} % or {LOAD_FLOOR} |",
+        LOAD_TOLERANCE * 100.0
+    );
+    println!("|---|---|---|---|---|---|---|---|---|---|---|");
+    let mut all = true;
+    for (label, file, pick) in CASES {
+        if only.as_ref().is_some_and(|o| !label.contains(o.as_str())) {
+            continue;
+        }
+        let plan = aquamilr_io::sweep_files::load_plan(&sweeps.join(file), Some(trials), None)
+            .expect("the sweep file loads");
+        let position = |key: &str| plan.varied_keys.iter().position(|k| k == key).expect("a swept key");
+        let configuration = plan
+            .configurations
+            .iter()
+            .find(|c| {
+                pick.iter().all(|(key, wanted)| (value_of(&c.values[position(key)]) - wanted).abs() < 1e-9)
+            })
+            .expect("the configuration is in the sweep");
+        let mut document = serde_json::to_value(&configuration.scenario).expect("a scenario serializes");
+        for (key, value) in &sets {
+            aquamilr_sim::scenario::set_key(&mut document, key, value.clone()).expect("a scenario key");
+        }
+        let scenario = aquamilr_sim::Scenario::from_value(document).expect("a valid override");
+        let seeds: Vec<u64> =
+            (0..trials).map(|t| trial_seed(plan.definition.seed, configuration.index, t)).collect();
+        let started = std::time::Instant::now();
+        let comparison =
+            pool.install(|| Comparison::run(label, &scenario, &seeds, factor)).expect("the trials run");
+        let agree = comparison.outcomes_agree();
+        let load_ok = comparison.loads_agree();
+        all &= agree && load_ok;
+        for (ensemble, verdicts) in [(&comparison.coarse, true), (&comparison.fine, false)] {
+            let [traversed, jammed, failed, timeout] = ensemble.counts();
+            let n = ensemble.n();
+            let (agree_cell, load_cell) = if verdicts {
+                (
+                    if agree { "yes".to_string() } else { "**no**".to_string() },
+                    format!(
+                        "{} ({:+.4})",
+                        if load_ok { "yes" } else { "**no**" },
+                        comparison.fine.mean_load() - comparison.coarse.mean_load()
+                    ),
+                )
+            } else {
+                (String::new(), String::new())
+            };
+            println!(
+                "| {} | {} | {traversed}/{n} | {jammed} | {failed} | {timeout} | {:.4} | {:.3} | {:.1} % | {agree_cell} | {load_cell} |",
+                if verdicts { label } else { "" },
+                ensemble.dt_s * 1e3,
+                ensemble.mean_speed_m_s(),
+                ensemble.mean_load(),
+                ensemble.loaded_tick_share() * 100.0,
+            );
+        }
+        eprintln!(
+            "{label}: {:.1} s; median load {:.4} / {:.4}; unstalled mean {:.4} / {:.4}",
+            started.elapsed().as_secs_f64(),
+            comparison.coarse.median_load(),
+            comparison.fine.median_load(),
+            comparison.coarse.mean_unstalled_load(),
+            comparison.fine.mean_unstalled_load()
+        );
+    }
+    println!();
+    println!(
+        "{}",
+        if all { "converged: every case agrees" } else { "NOT converged: see the rows marked **no**" }
+    );
+}

@@ -1,0 +1,234 @@
+//! Time-step convergence: the same trials, on the same seeds, at the scenario's step and at a
+//! finer one, compared by what a sweep reports. Converged means the outcomes agree (the share
+//! traversed, and the share of jams and motor failures, each lies inside the other step's
+//! Wilson 95 % interval) and the mean load reading agrees within a tolerance, not only the mean
+//! speed.
+
+use aquamilr_sim::{Model, Outcome, Scenario, TickRecord, TickSink, run_trial};
+use rayon::prelude::*;
+
+use crate::error::SweepError;
+use crate::stats::{Z_95, wilson_interval};
+
+/// Shaft torque, as a fraction of stall torque, above which a tick counts as loaded (the
+/// feedback controller's first threshold in the paper).
+pub const LOADED_FRACTION: f64 = 0.3;
+
+/// The mean load reading may move by this fraction of itself...
+pub const LOAD_TOLERANCE: f64 = 0.10;
+
+/// ...or by this much, whichever is larger: 0.01 of stall, ten of Present Load's 0.1 % units and
+/// a thirtieth of the controller's first threshold. Means of a few thousandths are set by a
+/// handful of stalls among thirty chaotic trials, and 10 % of them is below the register's
+/// resolution.
+pub const LOAD_FLOOR: f64 = 0.01;
+
+/// What one trial contributes to an ensemble.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TrialLoads {
+    /// How it ended.
+    pub outcome: Outcome,
+    /// Mean speed, m/s.
+    pub mean_speed_m_s: f64,
+    /// Mean over ticks and joints of the load the controller read (the larger of a joint's two
+    /// servos), fraction of maximum.
+    pub mean_load: f64,
+    /// As `mean_load`, over the ticks in which no servo was at stall.
+    pub mean_unstalled_load: f64,
+    /// Ticks in which some servo's shaft torque was at least [`LOADED_FRACTION`] of stall.
+    pub loaded_ticks: usize,
+    /// Ticks.
+    pub ticks: usize,
+}
+
+/// A sink that keeps only the load statistics of a trial.
+struct LoadTally {
+    stall_torque_nm: f64,
+    load_sum: f64,
+    load_count: usize,
+    unstalled_sum: f64,
+    unstalled_count: usize,
+    loaded_ticks: usize,
+    ticks: usize,
+}
+
+impl TickSink for LoadTally {
+    fn record(&mut self, tick: &TickRecord) {
+        let largest = tick.shaft_torque_nm.iter().flat_map(|p| [p.left, p.right]).fold(0.0, f64::max);
+        let stalled = largest >= aquamilr_sim::servo::STALL_FRACTION * self.stall_torque_nm;
+        for joint in &tick.load {
+            let load = joint.left.abs().max(joint.right.abs());
+            self.load_sum += load;
+            self.load_count += 1;
+            if !stalled {
+                self.unstalled_sum += load;
+                self.unstalled_count += 1;
+            }
+        }
+        if largest >= LOADED_FRACTION * self.stall_torque_nm {
+            self.loaded_ticks += 1;
+        }
+        self.ticks += 1;
+    }
+}
+
+/// Runs one trial of `model` with `seed` and tallies its loads.
+pub fn trial_loads(model: &Model, seed: u64) -> Result<TrialLoads, SweepError> {
+    let mut tally = LoadTally {
+        stall_torque_nm: model.scenario.servo.stall_torque_nm,
+        load_sum: 0.0,
+        load_count: 0,
+        unstalled_sum: 0.0,
+        unstalled_count: 0,
+        loaded_ticks: 0,
+        ticks: 0,
+    };
+    let result = run_trial(model, seed, &mut tally).map_err(|error| SweepError::Trial {
+        configuration: 0,
+        trial: 0,
+        seed,
+        error,
+    })?;
+    Ok(TrialLoads {
+        outcome: result.outcome,
+        mean_speed_m_s: result.mean_speed_m_s,
+        mean_load: tally.load_sum / tally.load_count.max(1) as f64,
+        mean_unstalled_load: tally.unstalled_sum / tally.unstalled_count.max(1) as f64,
+        loaded_ticks: tally.loaded_ticks,
+        ticks: tally.ticks,
+    })
+}
+
+/// An ensemble of trials of one scenario.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Ensemble {
+    /// The scenario's physics step, s.
+    pub dt_s: f64,
+    /// Every trial, in seed order.
+    pub trials: Vec<TrialLoads>,
+}
+
+impl Ensemble {
+    /// Runs `scenario` on every seed of `seeds`, in parallel on the current rayon pool.
+    pub fn run(scenario: &Scenario, seeds: &[u64]) -> Result<Self, SweepError> {
+        let model = Model::new(scenario)
+            .map_err(|error| SweepError::Configuration { configuration: scenario.name.clone(), error })?;
+        let trials = seeds
+            .par_iter()
+            .with_max_len(1)
+            .map(|&seed| trial_loads(&model, seed))
+            .collect::<Result<_, _>>()?;
+        Ok(Self { dt_s: scenario.sim.dt_s, trials })
+    }
+
+    /// Trials.
+    pub fn n(&self) -> usize {
+        self.trials.len()
+    }
+
+    /// Count of each outcome, in [`Outcome::ALL`] order.
+    pub fn counts(&self) -> [usize; 4] {
+        Outcome::ALL.map(|outcome| self.trials.iter().filter(|t| t.outcome == outcome).count())
+    }
+
+    /// Mean over trials of the mean load reading.
+    pub fn mean_load(&self) -> f64 {
+        self.trials.iter().map(|t| t.mean_load).sum::<f64>() / self.n().max(1) as f64
+    }
+
+    /// Mean over trials of the mean load reading outside stalls.
+    pub fn mean_unstalled_load(&self) -> f64 {
+        self.trials.iter().map(|t| t.mean_unstalled_load).sum::<f64>() / self.n().max(1) as f64
+    }
+
+    /// Median over trials of the mean load reading.
+    pub fn median_load(&self) -> f64 {
+        crate::stats::median(&self.trials.iter().map(|t| t.mean_load).collect::<Vec<_>>())
+    }
+
+    /// Mean over trials of the mean speed, m/s.
+    pub fn mean_speed_m_s(&self) -> f64 {
+        self.trials.iter().map(|t| t.mean_speed_m_s).sum::<f64>() / self.n().max(1) as f64
+    }
+
+    /// Share of all ticks in which some servo was loaded to [`LOADED_FRACTION`] of stall.
+    pub fn loaded_tick_share(&self) -> f64 {
+        let ticks: usize = self.trials.iter().map(|t| t.ticks).sum();
+        self.trials.iter().map(|t| t.loaded_ticks).sum::<usize>() as f64 / ticks.max(1) as f64
+    }
+}
+
+/// One scenario at two steps.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Comparison {
+    /// What the scenario is.
+    pub label: String,
+    /// At the scenario's own step.
+    pub coarse: Ensemble,
+    /// At the finer step.
+    pub fine: Ensemble,
+}
+
+/// Whether `a` successes of `n` and `b` of `m` each lie inside the other's Wilson 95 % interval.
+pub fn shares_agree(a: usize, n: usize, b: usize, m: usize) -> bool {
+    let inside = |k: usize, total: usize, (low, high): (f64, f64)| {
+        let share = k as f64 / total as f64;
+        share >= low - 1e-12 && share <= high + 1e-12
+    };
+    inside(a, n, wilson_interval(b, m, Z_95)) && inside(b, m, wilson_interval(a, n, Z_95))
+}
+
+impl Comparison {
+    /// Runs `scenario` on `seeds` at its step and at its step divided by `factor`.
+    pub fn run(label: &str, scenario: &Scenario, seeds: &[u64], factor: usize) -> Result<Self, SweepError> {
+        let mut fine = scenario.clone();
+        fine.sim.dt_s /= factor as f64;
+        Ok(Self {
+            label: label.to_string(),
+            coarse: Ensemble::run(scenario, seeds)?,
+            fine: Ensemble::run(&fine, seeds)?,
+        })
+    }
+
+    /// Whether the outcomes agree within their Wilson intervals: the share traversed (a sweep's
+    /// success rate) and the share of events (jams and motor failures, the survival curves'
+    /// events), each at one step inside the other step's interval.
+    pub fn outcomes_agree(&self) -> bool {
+        let (coarse, fine) = (self.coarse.counts(), self.fine.counts());
+        let (n, m) = (self.coarse.n(), self.fine.n());
+        shares_agree(coarse[0], n, fine[0], m) && shares_agree(coarse[1] + coarse[2], n, fine[1] + fine[2], m)
+    }
+
+    /// Whether the mean load reading moved by at most [`LOAD_TOLERANCE`] of the larger, or
+    /// [`LOAD_FLOOR`].
+    pub fn loads_agree(&self) -> bool {
+        let (coarse, fine) = (self.coarse.mean_load(), self.fine.mean_load());
+        (coarse - fine).abs() <= (LOAD_TOLERANCE * coarse.abs().max(fine.abs())).max(LOAD_FLOOR)
+    }
+
+    /// Relative change of the mean load reading from the coarse to the fine step.
+    pub fn load_change(&self) -> f64 {
+        let (coarse, fine) = (self.coarse.mean_load(), self.fine.mean_load());
+        if coarse == fine { 0.0 } else { (coarse - fine).abs() / fine.abs().max(coarse.abs()) }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn equal_shares_agree_and_opposite_ones_do_not() {
+        assert!(shares_agree(20, 30, 20, 30));
+        assert!(shares_agree(20, 30, 23, 30));
+        // Each share must lie inside the other's interval: 2/30 = 0.067 is inside 0/30's (0,
+        // 0.114), but 0 is outside 2/30's (0.018, 0.213). The rule is strict at the edges.
+        assert!(!shares_agree(0, 30, 2, 30));
+        // 0 of 30 against 30 of 30: nowhere near.
+        assert!(!shares_agree(0, 30, 30, 30));
+        // 10/30 = 0.33 against 25/30 = 0.83: the intervals are (0.19, 0.51) and (0.66, 0.93).
+        assert!(!shares_agree(10, 30, 25, 30));
+        // 3/16 against 24/30, the feedback case.
+        assert!(!shares_agree(3, 16, 24, 30));
+    }
+}
