@@ -1,8 +1,13 @@
 //! The virtual bus: servos, injected time, and Protocol 2.0 instruction dispatch (bytes in, replies out).
 
+use std::collections::VecDeque;
+
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
 use crate::axis::AxisModel;
 use crate::error::BusError;
-use crate::faults::ServoFaults;
+use crate::faults::{LineNoise, ServoFaults, Spoil, SpoiledReply};
 use crate::packet::{
     BROADCAST_ID, InstructionPacket, MAX_DEVICE_ID, StatusPacket, encode_status, instruction,
 };
@@ -75,11 +80,19 @@ pub struct ServoSnapshot {
 /// - Sync/bulk reads: every listed, present servo replies in list order; a missing servo leaves
 ///   a gap (the others do not wait for it). Return Delay Time is not modelled.
 /// - The reply to a write that changes the ID carries the ID the instruction addressed.
+/// - [`LineNoise`] spoils replies to instructions; the error-3 status to a corrupt instruction
+///   is sent clean.
 pub struct VirtualBus {
     servos: Vec<VirtualServo>,
     parser: InstructionParser,
     now_s: f64,
+    noise: LineNoise,
+    noise_draws: ChaCha8Rng,
+    spoiled: VecDeque<SpoiledReply>,
 }
+
+/// How many spoiled replies [`VirtualBus::spoiled_replies`] keeps (the latest).
+pub const SPOILED_LOG_LEN: usize = 4096;
 
 impl std::fmt::Debug for VirtualBus {
     fn fmt(&self, formatter: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
@@ -87,6 +100,7 @@ impl std::fmt::Debug for VirtualBus {
             .debug_struct("VirtualBus")
             .field("servos", &self.servos)
             .field("now_s", &self.now_s)
+            .field("noise", &self.noise)
             .finish_non_exhaustive()
     }
 }
@@ -112,7 +126,35 @@ impl VirtualBus {
             return Err(BusError::InvalidId(id));
         }
         let servos = ids.into_iter().map(VirtualServo::new).collect();
-        Ok(VirtualBus { servos, parser: InstructionParser::default(), now_s: 0.0 })
+        let noise = LineNoise::default();
+        Ok(VirtualBus {
+            servos,
+            parser: InstructionParser::default(),
+            now_s: 0.0,
+            noise,
+            noise_draws: ChaCha8Rng::seed_from_u64(noise.seed),
+            spoiled: VecDeque::new(),
+        })
+    }
+
+    /// Replaces the line noise and restarts its draws from its seed.
+    pub fn set_line_noise(&mut self, noise: LineNoise) -> Result<(), BusError> {
+        if !(0.0..=1.0).contains(&noise.spoiled_fraction) {
+            return Err(BusError::InvalidSpoiledFraction(noise.spoiled_fraction));
+        }
+        self.noise = noise;
+        self.noise_draws = ChaCha8Rng::seed_from_u64(noise.seed);
+        Ok(())
+    }
+
+    /// The line noise in force.
+    pub fn line_noise(&self) -> LineNoise {
+        self.noise
+    }
+
+    /// The replies the line noise spoiled, oldest first (the latest [`SPOILED_LOG_LEN`]).
+    pub fn spoiled_replies(&self) -> impl ExactSizeIterator<Item = &SpoiledReply> {
+        self.spoiled.iter()
     }
 
     /// Bus time (s) since construction, as injected through [`VirtualBus::advance`].
@@ -191,8 +233,37 @@ impl VirtualBus {
         snapshots
     }
 
-    /// Executes one (already framed) instruction packet; returns the replies in wire order.
+    /// Executes one (already framed) instruction packet; returns the replies in wire order, as
+    /// the line delivers them.
     pub fn execute(&mut self, packet: &InstructionPacket) -> Vec<Reply> {
+        let mut replies = self.dispatch(packet);
+        for reply in &mut replies {
+            self.spoil_by_line(packet, reply);
+        }
+        replies
+    }
+
+    /// Spoils `reply` (to `packet`) with the line noise's probability, and logs it.
+    fn spoil_by_line(&mut self, packet: &InstructionPacket, reply: &mut Reply) {
+        let fraction = self.noise.spoiled_fraction;
+        if fraction <= 0.0 || !self.noise_draws.random_bool(fraction) {
+            return;
+        }
+        let spoil = if self.noise_draws.random_bool(0.5) { Spoil::StrayBytes } else { Spoil::BrokenCrc };
+        spoil.apply(&mut reply.bytes);
+        if self.spoiled.len() == SPOILED_LOG_LEN {
+            self.spoiled.pop_front();
+        }
+        self.spoiled.push_back(SpoiledReply {
+            id: reply.id,
+            instruction: packet.instruction,
+            params: packet.params.clone(),
+            spoil,
+        });
+    }
+
+    /// The replies of one instruction, spoiled only by the servos' own faults.
+    fn dispatch(&mut self, packet: &InstructionPacket) -> Vec<Reply> {
         for servo in self.servos.iter_mut().filter(|servo| !servo.faults.missing) {
             servo.apply_faults();
         }
@@ -388,9 +459,10 @@ fn read_reply(servo: &VirtualServo, id: u8, at: u16, length: u16) -> Reply {
 fn reply(servo: &VirtualServo, id: u8, error: u8, params: Vec<u8>) -> Reply {
     let mut bytes = encode_status(&StatusPacket { id, error, params });
     if servo.faults.corrupt_reply_crc {
-        let crc_at = bytes.len() - 2;
-        bytes[crc_at] ^= 0xFF;
-        bytes[crc_at + 1] ^= 0xFF;
+        Spoil::BrokenCrc.apply(&mut bytes);
+    }
+    if servo.faults.stray_bytes_before_reply {
+        Spoil::StrayBytes.apply(&mut bytes);
     }
     Reply { id, bytes, delay_s: servo.faults.reply_delay_s.max(0.0) }
 }

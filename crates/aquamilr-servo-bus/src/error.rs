@@ -18,6 +18,10 @@ pub enum BusError {
     #[error("no servo with id {0} on the bus")]
     UnknownServo(u8),
 
+    /// A line-noise fraction outside [0, 1].
+    #[error("spoiled_fraction {0} is not a fraction in [0, 1]")]
+    InvalidSpoiledFraction(f64),
+
     /// Bytes that do not form a Protocol 2.0 packet.
     #[error("malformed packet: {0}")]
     MalformedPacket(&'static str),

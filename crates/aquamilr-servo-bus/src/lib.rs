@@ -7,8 +7,9 @@
 //! ([`SpeedLimitedAxis`] by default). It parses real instruction bytes (stuffing, CRC-16,
 //! resynchronisation on garbage) and answers with real status bytes. The core is pure: time is
 //! injected with [`VirtualBus::advance`], nothing reads a clock or does I/O. Faults
-//! ([`ServoFaults`]: missing servo, corrupt reply CRC, late reply, latched hardware error) are
-//! plain data set at runtime. [`serve_stream`] serves a bus over any `Read + Write` stream and
+//! ([`ServoFaults`]: missing servo, corrupt reply CRC, stray bytes before a reply, late reply,
+//! latched hardware error; [`LineNoise`]: a seeded fraction of every reply spoiled) are plain
+//! data set at runtime. [`serve_stream`] serves a bus over any `Read + Write` stream and
 //! [`PtyServer`] on a pseudo-terminal, where a host such as `dynamixel2` can open it.
 //!
 //! It is not a physics simulator (plug one in through [`AxisModel`]), not a host library, and it
@@ -45,10 +46,10 @@ pub use axis::{
     AxisModel, LOAD_FULL_SCALE, NO_LOAD_SPEED_RPM, SpeedLimitedAxis, TICKS_PER_TURN, VELOCITY_UNIT_RPM,
     rpm_to_ticks_per_s,
 };
-pub use bus::{BusConfig, Reply, ServoSnapshot, VirtualBus};
+pub use bus::{BusConfig, Reply, SPOILED_LOG_LEN, ServoSnapshot, VirtualBus};
 pub use crc::crc16;
 pub use error::BusError;
-pub use faults::ServoFaults;
+pub use faults::{LineNoise, STRAY_BYTES, ServoFaults, Spoil, SpoiledReply};
 pub use packet::{
     BROADCAST_ID, HEADER, InstructionPacket, MAX_DEVICE_ID, StatusPacket, decode_instruction, decode_status,
     encode_instruction, encode_status, instruction,

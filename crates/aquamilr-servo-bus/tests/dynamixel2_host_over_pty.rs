@@ -202,6 +202,17 @@ fn corrupt_reply_crc_is_caught_by_the_host() {
 }
 
 #[test]
+fn stray_bytes_before_a_reply_make_the_host_give_up_on_it() {
+    // The false header's ID and LEN are the real header's FF FF FD: 0xFDFF bytes announced,
+    // more than the host's buffer, so dynamixel2 reports a full buffer, not the packet.
+    let (server, mut host) = start();
+    server.with_bus(|bus| bus.faults_mut(4).unwrap().stray_bytes_before_reply = true);
+    let error = host.ping(4).unwrap_err();
+    assert!(matches!(error, TransferError::ReadError(ReadError::BufferFull(_))), "{error:?}");
+    assert!(host.ping(5).is_ok(), "the next instruction starts clean");
+}
+
+#[test]
 fn late_reply_misses_the_host_deadline() {
     let (server, mut host) = start();
     server.with_bus(|bus| bus.faults_mut(9).unwrap().reply_delay_s = 0.080);

@@ -4,10 +4,13 @@
 //! fail the host's CRC check; a late servo's replies are tagged with a delay for the transport
 //! to honour; a hardware condition latches Hardware Error Status, forces torque off and raises
 //! the alert bit (ERR bit 7) on every reply until a reboot clears it after the condition is gone.
+//! A stray-bytes servo sends a false packet start before an intact packet. Line noise spoils a
+//! seeded fraction of everyone's replies, half with stray bytes and half with a broken CRC, the
+//! same replies on every run with the same seed, and logs exactly the ones it spoiled.
 
 use aquamilr_servo_bus::{
-    ALERT_BIT, BusError, InstructionPacket, Reply, VirtualBus, address, decode_status, encode_instruction,
-    hardware_error, instruction,
+    ALERT_BIT, BusError, InstructionPacket, LineNoise, Reply, STRAY_BYTES, Spoil, VirtualBus, address,
+    decode_status, encode_instruction, hardware_error, instruction,
 };
 
 fn send(bus: &mut VirtualBus, id: u8, instruction: u8, params: Vec<u8>) -> Vec<Reply> {
@@ -38,6 +41,59 @@ fn corrupt_reply_crc_fails_the_check_but_the_write_happened() {
     let replies = write(&mut bus, 3, address::TORQUE_ENABLE, &[1]);
     assert!(matches!(decode_status(&replies[0].bytes), Err(BusError::CrcMismatch { .. })));
     assert!(bus.snapshot()[2].torque_enabled);
+}
+
+#[test]
+fn stray_bytes_come_before_an_intact_packet() {
+    let mut bus = VirtualBus::default();
+    bus.faults_mut(6).unwrap().stray_bytes_before_reply = true;
+    let replies = send(&mut bus, 6, instruction::PING, vec![]);
+    let bytes = &replies[0].bytes;
+    assert_eq!(bytes[..STRAY_BYTES.len()], STRAY_BYTES);
+    assert!(decode_status(bytes).is_err(), "the false header is read first");
+    assert_eq!(decode_status(&bytes[STRAY_BYTES.len()..]).unwrap().id, 6, "the packet behind it is intact");
+}
+
+/// Pings IDs 1..=10 in turn, `rounds` times; returns for each reply whether it arrived spoiled.
+fn spoiled_pings(bus: &mut VirtualBus, rounds: usize) -> Vec<bool> {
+    (0..rounds)
+        .flat_map(|_| 1..=10u8)
+        .map(|id| decode_status(&send(bus, id, instruction::PING, vec![])[0].bytes).is_err())
+        .collect()
+}
+
+#[test]
+fn line_noise_spoils_its_seeded_fraction_half_stray_half_crc() {
+    let mut bus = VirtualBus::default();
+    bus.set_line_noise(LineNoise { spoiled_fraction: 0.2, seed: 7 }).unwrap();
+    let spoiled = spoiled_pings(&mut bus, 200);
+    let count = spoiled.iter().filter(|&&spoiled| spoiled).count();
+    // 2000 draws at 0.2: 400 expected, standard deviation 18.
+    assert!((340..=460).contains(&count), "{count} of 2000 spoiled");
+    let log: Vec<_> = bus.spoiled_replies().cloned().collect();
+    assert_eq!(log.len(), count, "the log holds exactly the spoiled replies");
+    assert!(log.iter().all(|reply| reply.instruction == instruction::PING));
+    let stray = log.iter().filter(|reply| reply.spoil == Spoil::StrayBytes).count();
+    assert!((count * 2 / 5..=count * 3 / 5).contains(&stray), "{stray} of {count} with stray bytes");
+
+    let mut again = VirtualBus::default();
+    again.set_line_noise(LineNoise { spoiled_fraction: 0.2, seed: 7 }).unwrap();
+    assert_eq!(spoiled_pings(&mut again, 200), spoiled, "the same seed spoils the same replies");
+    let mut other = VirtualBus::default();
+    other.set_line_noise(LineNoise { spoiled_fraction: 0.2, seed: 8 }).unwrap();
+    assert_ne!(spoiled_pings(&mut other, 200), spoiled, "another seed, other replies");
+}
+
+#[test]
+fn a_clean_line_spoils_nothing_and_a_fraction_outside_0_1_is_refused() {
+    let mut bus = VirtualBus::default();
+    assert!(spoiled_pings(&mut bus, 20).iter().all(|&spoiled| !spoiled));
+    for fraction in [-0.1, 1.5, f64::NAN] {
+        let refused = bus.set_line_noise(LineNoise { spoiled_fraction: fraction, seed: 1 });
+        assert!(matches!(refused, Err(BusError::InvalidSpoiledFraction(_))), "{fraction}");
+    }
+    bus.set_line_noise(LineNoise { spoiled_fraction: 1.0, seed: 1 }).unwrap();
+    assert!(spoiled_pings(&mut bus, 2).iter().all(|&spoiled| spoiled));
 }
 
 #[test]
