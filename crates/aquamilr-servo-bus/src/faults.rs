@@ -1,6 +1,7 @@
 //! Injectable faults, as plain data settable at runtime: those of one virtual servo, and the line
 //! noise that spoils a seeded fraction of every reply on the bus.
 
+use crate::crc::crc16;
 use crate::packet::HEADER;
 
 /// Faults of one servo; all off by default. Set them with
@@ -11,7 +12,8 @@ pub struct ServoFaults {
     /// The servo is gone from the bus: it executes nothing and never answers (its motor model
     /// still runs, so an armed Bus Watchdog will trip).
     pub missing: bool,
-    /// Every status packet it sends has its CRC inverted (the host sees a checksum error).
+    /// Every status packet it sends has a broken CRC ([`Spoil::BrokenCrc`]; the host sees a
+    /// checksum error).
     pub corrupt_reply_crc: bool,
     /// Every status packet it sends comes after [`STRAY_BYTES`] (the host sees a false packet
     /// start; see [`Spoil::StrayBytes`]).
@@ -60,7 +62,8 @@ pub enum Spoil {
     /// packet; dynamixel2 0.9.1 reads the real header's bytes as the false one's ID and LEN
     /// (0xFDFF), and gives up on the exchange (buffer too small).
     StrayBytes,
-    /// Both CRC bytes inverted (the host sees a checksum error).
+    /// The CRC replaced by the complement of the right one (the host sees a checksum error),
+    /// so spoiling a packet twice leaves it spoiled.
     BrokenCrc,
 }
 
@@ -72,9 +75,13 @@ impl Spoil {
                 bytes.splice(0..0, STRAY_BYTES);
             }
             Spoil::BrokenCrc => {
+                let mut start = 0;
+                while bytes[start..].starts_with(&STRAY_BYTES) {
+                    start += STRAY_BYTES.len();
+                }
                 let crc_at = bytes.len() - 2;
-                bytes[crc_at] ^= 0xFF;
-                bytes[crc_at + 1] ^= 0xFF;
+                let broken = !crc16(&bytes[start..crc_at]);
+                bytes[crc_at..].copy_from_slice(&broken.to_le_bytes());
             }
         }
     }
