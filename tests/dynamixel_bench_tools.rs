@@ -1,14 +1,15 @@
-//! The bench tools: `scan` lists what answers a broadcast ping, sorted by ID, skipping a
-//! corrupt reply instead of stopping at it (dynamixel2's own `scan` stops); `calibrate` switches
-//! torque off and takes every servo's Present Position as its zero offset, so that with those
-//! offsets a robot held straight reads both cables of every joint at `2 Lj`, the straight length
-//! of eq. 2.
+//! The bench tools: `scan` lists what answers a broadcast ping, sorted by ID, counting a
+//! corrupt reply instead of stopping at it (dynamixel2's own `scan` stops) and broadcasting again
+//! while one comes back, then pings each servo found N times to count its replies; `calibrate`
+//! switches torque off and takes every servo's Present Position as its zero offset, so that with
+//! those offsets a robot held straight reads both cables of every joint at `2 Lj`, the straight
+//! length of eq. 2.
 
 mod dynamixel_support;
 
 use aquamilr_control::CableActuator;
 use aquamilr_control::dynamixel::{
-    DynamixelError, DynamixelRobot, RobotConfig, ScanEntry, StartMode, calibrate_bus, scan,
+    DynamixelError, DynamixelRobot, ReplyCounts, RobotConfig, ScanEntry, StartMode, calibrate_bus, scan,
 };
 use aquamilr_servo_bus::{BusConfig, PtyOptions, PtyServer, VirtualBus, address};
 use dynamixel_support::{controller, serve, torque_on_ids};
@@ -21,11 +22,17 @@ fn scan_lists_answering_servos_sorted_by_id() {
     bus.faults_mut(14).unwrap().missing = true;
     let (server, _host_end) = PtyServer::spawn(bus, &PtyOptions::default()).unwrap();
     let path = server.device_path().unwrap().to_str().unwrap().to_owned();
-    let found = scan(&path, 1_000_000).unwrap();
+    let report = scan(&path, 1_000_000, 4).unwrap();
+    let clean = ReplyCounts { intact: 4, corrupt: 0, no_reply: 0 };
     assert_eq!(
-        found,
-        [ScanEntry { id: 3, model: 1090, firmware: 46 }, ScanEntry { id: 21, model: 1060, firmware: 46 }]
+        report.servos,
+        [
+            ScanEntry { id: 3, model: 1090, firmware: 46, pings: clean },
+            ScanEntry { id: 21, model: 1060, firmware: 46, pings: clean }
+        ]
     );
+    // 9's every reply is corrupt: the broadcast is tried all 4 times, its sender never known.
+    assert_eq!((report.broadcasts, report.broadcast_corrupt), (4, 4));
 }
 
 #[test]
@@ -58,7 +65,7 @@ fn calibration_refuses_a_missing_servo() {
     bus.faults_mut(10).unwrap().missing = true;
     let (_server, mut host) = serve(bus);
     match calibrate_bus(&mut host, &RobotConfig::default()) {
-        Err(DynamixelError::Refused(refusal)) => assert_eq!(refusal.missing, [10]),
+        Err(DynamixelError::Refused(refusal)) => assert_eq!(refusal.no_reply, [10]),
         other => panic!("{other:?}"),
     }
 }

@@ -10,7 +10,8 @@
 mod dynamixel_support;
 
 use aquamilr_control::dynamixel::{
-    FaultCause, HardwareFault, ReplyFault, RobotConfig, RunOutcome, RunReport, TickLog, run,
+    CorruptReplies, FaultCause, HardwareFault, NOISY_BUS_ADVICE, ReplyFault, RobotConfig, RunOutcome,
+    RunReport, TickLog, run,
 };
 use aquamilr_servo_bus::{PtyServer, address, hardware_error};
 use dynamixel_support::{BusClock, controller, start_live, torque_on_ids};
@@ -40,7 +41,7 @@ fn a_hardware_error_stops_the_run_at_the_next_read() {
     let (server, report, log) = run_with(&RobotConfig::default(), |clock| {
         clock.at(0.5, |bus| bus.faults_mut(6).unwrap().hardware_error_bits = hardware_error::OVERLOAD)
     });
-    let cause = FaultCause::HardwareError(HardwareFault { id: 6, status: Some(hardware_error::OVERLOAD) });
+    let cause = FaultCause::HardwareError(HardwareFault { id: 6, status: hardware_error::OVERLOAD });
     assert_eq!(report.outcome, RunOutcome::Faulted { tick: 10, t_s: 0.5, cause });
     assert_eq!(log.len(), 10);
     assert_eq!(report.shutdown.confirmed_off, all_ids());
@@ -65,7 +66,12 @@ fn an_absent_servo_faults_after_max_missed_reads_and_its_watchdog_stops_it() {
     let (server, report, log) = run_with(&RobotConfig::default(), |clock| {
         clock.at(1.0, |bus| bus.faults_mut(7).unwrap().missing = true)
     });
-    let cause = FaultCause::MissedReads { ids: vec![7], consecutive: 3, last: ReplyFault::NoReply };
+    let cause = FaultCause::MissedReads {
+        ids: vec![7],
+        consecutive: 3,
+        last: ReplyFault::NoReply,
+        corrupt: CorruptReplies::default(),
+    };
     assert_eq!(report.outcome, RunOutcome::Faulted { tick: 22, t_s: 1.1, cause });
     assert_eq!(log.len(), 22);
     assert_eq!(report.shutdown.unconfirmed, [7]);
@@ -82,8 +88,20 @@ fn corrupt_replies_count_as_missed_reads_until_the_fault() {
     let (server, report, log) = run_with(&RobotConfig::default(), |clock| {
         clock.at(0.5, |bus| bus.faults_mut(8).unwrap().corrupt_reply_crc = true)
     });
-    let cause = FaultCause::MissedReads { ids: vec![8], consecutive: 3, last: ReplyFault::Corrupt };
-    assert_eq!(report.outcome, RunOutcome::Faulted { tick: 12, t_s: 0.6, cause });
+    let RunOutcome::Faulted { tick: 12, t_s: 0.6, cause } = &report.outcome else {
+        panic!("{:?}", report.outcome)
+    };
+    let FaultCause::MissedReads { ids, consecutive: 3, last: ReplyFault::Corrupt, corrupt } = cause else {
+        panic!("{cause:?}")
+    };
+    assert_eq!(ids, &[8]);
+    // Counted against 8 alone (the replies after it are not blamed): two attempts in each of
+    // ticks 10, 11 and 12, and tick 10's read of Hardware Error Status.
+    assert_eq!(corrupt.ids(), [8]);
+    assert_eq!(corrupt.0[0].replies.corrupt, 7);
+    assert_eq!(report.replies.of(9).corrupt, 0);
+    assert!(cause.to_string().contains("corrupt replies from IDs [8 (7 of "), "{cause}");
+    assert!(cause.to_string().contains(NOISY_BUS_ADVICE), "{cause}");
     assert_eq!([log[10].missed_reads[3].right, log[11].missed_reads[3].right], [1, 2]);
     // It still executes what it hears, so its torque is off, but it cannot confirm.
     assert_eq!(report.shutdown.unconfirmed, [8]);

@@ -8,7 +8,9 @@
 
 mod dynamixel_support;
 
-use aquamilr_control::dynamixel::{FaultCause, LogSink, ReplyFault, RobotConfig, RunOutcome, TickLog, run};
+use aquamilr_control::dynamixel::{
+    CorruptReplies, FaultCause, LogSink, ReplyFault, RobotConfig, RunOutcome, TickLog, run,
+};
 use dynamixel_support::{BusClock, controller, start_live, torque_on_ids};
 
 #[test]
@@ -26,7 +28,12 @@ fn a_servo_that_stops_answering_does_not_move_the_schedule() {
     let mut log: Vec<TickLog> = Vec::new();
     let report = run(&mut controller, robot, &mut clock, 5.0, &mut log);
 
-    let cause = FaultCause::MissedReads { ids: vec![3], consecutive: 3, last: ReplyFault::NoReply };
+    let cause = FaultCause::MissedReads {
+        ids: vec![3],
+        consecutive: 3,
+        last: ReplyFault::NoReply,
+        corrupt: CorruptReplies::default(),
+    };
     assert_eq!(report.outcome, RunOutcome::Faulted { tick: 22, t_s: 1.1, cause });
     let scheduled: Vec<f64> = (0..=22).map(|k| f64::from(k) / 20.0).collect();
     assert_eq!(clock.wakes_s, scheduled, "one wake-up per tick, on the grid");

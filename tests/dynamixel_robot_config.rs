@@ -34,6 +34,7 @@ fn every_key_has_the_lab_default() {
     assert_eq!((config.watchdog_ms, config.watchdog_units()), (100, 5));
     assert_eq!(config.temperature_limit_c, 70);
     assert_eq!((config.read_retries, config.max_missed_reads), (1, 3));
+    assert_eq!(config.max_corrupt_fraction, 0.1, "a tenth of the replies corrupt stops the robot");
     assert_eq!((config.profile_velocity, config.profile_acceleration), (0, 0));
     assert_eq!(config.rate_hz, 20.0);
 }
@@ -69,6 +70,8 @@ fn out_of_range_values_name_the_key_and_the_range() {
         (r#"{ "rate_hz": 0 }"#, "rate_hz"),
         (r#"{ "operating_mode": 1 }"#, "operating_mode"),
         (r#"{ "max_missed_reads": 0 }"#, "max_missed_reads"),
+        (r#"{ "max_corrupt_fraction": 1.5 }"#, "max_corrupt_fraction"),
+        (r#"{ "max_corrupt_fraction": -0.1 }"#, "max_corrupt_fraction"),
         (r#"{ "servos": { "joint_2": { "left": { "id": 253 } } } }"#, "servos.joint_2.left.id"),
         (r#"{ "servos": { "joint_5": { "right": { "direction": 0 } } } }"#, "servos.joint_5.right.direction"),
         (
@@ -83,6 +86,10 @@ fn out_of_range_values_name_the_key_and_the_range() {
     assert_eq!(
         parse_error(r#"{ "baud": 57601 }"#).to_string(),
         "baud = 57601 is out of range: one of 9600, 57600, 115200, 1000000, 2000000, 3000000, 4000000, 4500000 bit/s"
+    );
+    assert_eq!(
+        parse_error(r#"{ "max_corrupt_fraction": 2 }"#).to_string(),
+        "max_corrupt_fraction = 2 is out of range: in [0, 1] (a fraction of the replies)"
     );
 }
 

@@ -22,13 +22,13 @@ fn refusal(result: Result<DynamixelRobot, DynamixelError>) -> StartupRefusal {
 }
 
 #[test]
-fn a_missing_servo_is_named_and_nothing_is_powered() {
+fn a_silent_servo_is_named_and_nothing_is_powered() {
     let mut bus = VirtualBus::default();
     bus.faults_mut(4).unwrap().missing = true;
     let (server, host) = serve(bus);
     let error = DynamixelRobot::start(host, &RobotConfig::default(), &controller(false), StartMode::Live);
     let refused = refusal(error);
-    assert_eq!(refused, StartupRefusal { missing: vec![4], ..Default::default() });
+    assert_eq!(refused, StartupRefusal { no_reply: vec![4], ..Default::default() });
     assert_eq!(torque_on_ids(&server), Vec::<u8>::new());
     // Nothing was written: the watchdogs are unarmed and the goals untouched.
     server.with_bus(|bus| {
@@ -45,11 +45,11 @@ fn a_wrong_model_is_named_with_its_model_number() {
     let result = DynamixelRobot::start(host, &RobotConfig::default(), &controller(false), StartMode::Live);
     let message = result.as_ref().map(|_| ()).unwrap_err().to_string();
     let refused = refusal(result);
-    assert_eq!(refused.missing, [2]);
+    assert_eq!(refused.no_reply, [2]);
     assert_eq!(refused.wrong_model, [WrongModel { id: 7, model: 1060 }]);
     assert_eq!(
         message,
-        "start-up refused: missing IDs [2]; wrong model (not 1090, 2XL430-W250) IDs [7 (model 1060)]"
+        "start-up refused: no reply from IDs [2]; wrong model (not 1090, 2XL430-W250) IDs [7 (model 1060)]"
     );
     assert_eq!(torque_on_ids(&server), Vec::<u8>::new());
 }
@@ -61,7 +61,7 @@ fn a_latched_hardware_error_refuses_the_start() {
     let (server, host) = serve(bus);
     let refused =
         refusal(DynamixelRobot::start(host, &RobotConfig::default(), &controller(false), StartMode::Live));
-    assert_eq!(refused.hardware_error, [HardwareFault { id: 9, status: Some(hardware_error::OVERLOAD) }]);
+    assert_eq!(refused.hardware_error, [HardwareFault { id: 9, status: hardware_error::OVERLOAD }]);
     assert_eq!(torque_on_ids(&server), Vec::<u8>::new());
 }
 

@@ -60,6 +60,6 @@ fn calibration_refuses_a_bus_without_the_robots_servos_and_keeps_the_file() {
     let (code, _, stderr) =
         aquamilr(&["hardware", "calibrate", "--robot", "robot.json", "--port", &device], dir.path());
     assert_eq!(code, 1, "{stderr}");
-    assert!(stderr.contains("missing IDs [7]"), "{stderr}");
+    assert!(stderr.contains("no reply from IDs [7]"), "{stderr}");
     assert_eq!(std::fs::read_to_string(dir.path().join("robot.json")).unwrap(), "{}");
 }

@@ -294,7 +294,7 @@ fn a_simulated_overload_faults_the_robot_and_torque_goes_off() {
     let RunOutcome::Faulted { cause: FaultCause::HardwareError(fault), .. } = &report.outcome else {
         panic!("expected an overload fault, got {:?}", report.outcome);
     };
-    assert_eq!(fault.status, Some(hardware_error::OVERLOAD), "servo {} reports Overload", fault.id);
+    assert_eq!(fault.status, hardware_error::OVERLOAD, "servo {} reports Overload", fault.id);
     assert_eq!(report.shutdown.confirmed_off, robot().ids().to_vec());
     assert_eq!(torque_on, Vec::<u8>::new());
 }

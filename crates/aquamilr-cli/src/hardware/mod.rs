@@ -24,7 +24,8 @@ enum HardwareCommand {
     /// Serve virtual 2XL430 servos on a pseudo-terminal until killed; with --sim they are the
     /// simulated robot's.
     Virtual(virtual_bus::VirtualArgs),
-    /// List the servos that answer on a port: ID, model number, firmware.
+    /// List the servos that answer on a port (ID, model number, firmware) and count how their
+    /// pings came back: a check of the bus's quality.
     Scan(scan::ScanArgs),
     /// Measure every pulley's zero offset and write it into the robot file.
     Calibrate(calibrate::CalibrateArgs),

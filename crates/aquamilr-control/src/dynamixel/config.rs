@@ -162,10 +162,18 @@ pub struct RobotConfig {
     /// Temperature Limit written at start-up and the host's shutdown threshold on Present
     /// Temperature, deg C, 1..=100. Default 70.
     pub temperature_limit_c: u8,
-    /// Retries of a failed read within one tick, 0..=3. Default 1.
+    /// Retries of a missing or corrupt reply within one tick, 0..=3. Default 1. Start-up,
+    /// calibration and shutdown, which have no tick to keep, give each exchange the attempts the
+    /// loop gives a servo before faulting: `(1 + read_retries) * max_missed_reads`, at most 12.
     pub read_retries: u32,
     /// Consecutive ticks a servo may miss its read before the robot faults, 1..=100. Default 3.
     pub max_missed_reads: u32,
+    /// Largest fraction of the servos' replies that may arrive corrupt (CRC or framing), in
+    /// [0, 1]: over all of start-up's exchanges, checked before torque on, and over the loop's
+    /// last [`NOISE_WINDOW_READS`](crate::dynamixel::NOISE_WINDOW_READS) reads. Above it start-up is refused, or the run
+    /// stops with torque off, "bus too noisy". Default 0.1: below it a retry a tick and three
+    /// tolerated misses ride through (at 10 % a servo misses a tick 1 % of the time).
+    pub max_corrupt_fraction: f64,
     /// Profile Velocity written at start-up, units of 0.229 rpm, 0..=32767 (0 = no limit). Default 0.
     pub profile_velocity: u32,
     /// Profile Acceleration written at start-up, units of 214.577 rev/min^2, 0..=32767 (0 = no
@@ -188,6 +196,7 @@ impl Default for RobotConfig {
             temperature_limit_c: 70,
             read_retries: 1,
             max_missed_reads: 3,
+            max_corrupt_fraction: 0.1,
             profile_velocity: 0,
             profile_acceleration: 0,
             rate_hz: 20.0,
@@ -348,6 +357,13 @@ impl RobotConfig {
             "max_missed_reads",
             self.max_missed_reads,
             "1..=100",
+        )?;
+        let fraction = self.max_corrupt_fraction;
+        check(
+            (0.0..=1.0).contains(&fraction),
+            "max_corrupt_fraction",
+            fraction,
+            "in [0, 1] (a fraction of the replies)",
         )?;
         check(
             self.profile_velocity <= 32767,

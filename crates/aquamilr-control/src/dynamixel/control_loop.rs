@@ -10,6 +10,7 @@ use super::error::{DynamixelError, FaultCause, ShutdownReport};
 use super::pulley::joint_angle_rad;
 use super::registers::STALL_TORQUE_NM;
 use super::robot::DynamixelRobot;
+use super::tally::ReplyTally;
 
 /// What happened in one control tick. Field names follow the simulator's `TickRecord`, so a
 /// sink can write the same `trajectory.csv` columns.
@@ -100,6 +101,11 @@ pub struct RunReport {
     pub ticks_run: u64,
     /// Ticks that overran their deadline, in order.
     pub overruns: Vec<Overrun>,
+    /// How every servo's replies went during start-up.
+    pub start_up_replies: ReplyTally,
+    /// How every servo's replies went during the run, to its end or its fault (the shutdown's
+    /// read-backs not included).
+    pub replies: ReplyTally,
     /// The safe shutdown at the end (or at the fault).
     pub shutdown: ShutdownReport,
 }
@@ -168,12 +174,14 @@ pub fn run<K: Clock, S: LogSink>(
         ticks_run += 1;
         tick = next_tick;
     };
-    RunReport { outcome, ticks_run, overruns, shutdown: robot.shut_down() }
+    let start_up_replies = robot.start_up_replies().clone();
+    let replies = robot.replies().clone();
+    RunReport { outcome, ticks_run, overruns, start_up_replies, replies, shutdown: robot.shut_down() }
 }
 
 fn faulted(tick: u64, t_s: f64, error: DynamixelError) -> RunOutcome {
     let cause = match error {
-        DynamixelError::Fault { cause, .. } => cause,
+        DynamixelError::Fault { cause, .. } => *cause,
         other => FaultCause::Port(super::transfer::ReplyFault::Port(other.to_string())),
     };
     RunOutcome::Faulted { tick, t_s, cause }

@@ -8,6 +8,13 @@
 //! [`TickLog`] per tick to a [`LogSink`]. The robot shuts itself down (torque off, read back) on a
 //! fault, on drop and while unwinding from a panic. [`scan`] and [`calibrate`] are bench tools.
 //!
+//! On a noisy bus: every exchange goes through one [`RetryPolicy`] (a tick's `read_retries`;
+//! start-up, calibration and shutdown get the attempts the loop gives a servo before faulting),
+//! and every reply is counted per servo in a [`ReplyTally`]. Three faults are told apart
+//! everywhere: no reply, corrupt reply (counted per ID, with [`NOISY_BUS_ADVICE`]), and hardware
+//! error (only where Hardware Error Status reads non-zero, its bits named). More corrupt replies
+//! than the robot file's `max_corrupt_fraction` refuse the start or stop the run, "bus too noisy".
+//!
 //! Workarounds for dynamixel2 0.9.1 (see [`transfer`]): every exchange has its own deadline
 //! (not the fixed 34 ms), replies are matched by packet ID (not list order), every servo gets an
 //! outcome (errors are not dropped), and a reply misread by its FF FF FF FD unstuffing defect is
@@ -31,8 +38,11 @@ mod control_loop;
 mod error;
 mod pulley;
 pub mod registers;
+mod retry;
 mod robot;
 mod scan;
+mod startup;
+mod tally;
 pub mod transfer;
 
 pub use clock::{Clock, ManualClock, RealTimeClock};
@@ -40,8 +50,13 @@ pub use config::{JointServos, RobotConfig, RobotConfigError, ServoConfig, ServoP
 pub use control_loop::{LogSink, Overrun, RunOutcome, RunReport, TickLog, run};
 pub use error::{DynamixelError, FaultCause, HardwareFault, ShutdownReport, StartupRefusal, WrongModel};
 pub use pulley::{CableServo, joint_angle_rad, tick_length_m};
+pub use retry::RetryPolicy;
 pub use robot::{
     DynamixelRobot, MONITOR_CYCLE_READS, SERVO_COUNT, SETUP_TIMEOUT, StartMode, bus_from_port, open_bus,
 };
-pub use scan::{ScanEntry, calibrate, calibrate_bus, scan, scan_bus};
+pub use scan::{ScanEntry, ScanReport, calibrate, calibrate_bus, scan, scan_bus};
+pub use tally::{
+    CorruptReplies, NOISE_WINDOW_READS, NOISY_BUS_ADVICE, NoiseReport, NoiseSpan, ReplyCounts, ReplyTally,
+    ServoReplies,
+};
 pub use transfer::{DynamixelBus, ReplyFault};

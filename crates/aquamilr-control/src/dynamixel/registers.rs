@@ -27,6 +27,29 @@ pub const LOAD_FULL_SCALE: f64 = 1000.0;
 /// Stall torque of the 2XL430-W250 at 11.1 V (the paper's T), N m.
 pub const STALL_TORQUE_NM: f64 = 1.4;
 
+/// Hardware Error Status (70) bits and their e-manual names. Only a reboot clears a set bit.
+pub const HARDWARE_ERROR_BITS: [(u8, &str); 5] = [
+    (0x01, "input voltage"),
+    (0x04, "overheating"),
+    (0x08, "encoder"),
+    (0x10, "electrical shock"),
+    (0x20, "overload"),
+];
+
+/// The names of the bits set in a Hardware Error Status, e.g. `overheating, overload` for 0x24;
+/// a bit the e-manual does not name reads as `bit 0x40`.
+pub fn hardware_error_names(status: u8) -> String {
+    (0..8)
+        .map(|bit| 1u8 << bit)
+        .filter(|&mask| status & mask != 0)
+        .map(|mask| match HARDWARE_ERROR_BITS.iter().find(|(named, _)| *named == mask) {
+            Some((_, name)) => (*name).to_string(),
+            None => format!("bit 0x{mask:02X}"),
+        })
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
 /// Baud rates the 2XL430 supports, bit/s, with their Baud Rate register value.
 pub const BAUD_RATES: [(u32, u8); 8] = [
     (9_600, 0),
@@ -79,3 +102,17 @@ pub const STATE_BLOCK_LEN: u16 = 10;
 
 /// Offset of Present Position in the state block.
 pub const STATE_BLOCK_POSITION_AT: usize = (address::PRESENT_POSITION - address::PRESENT_LOAD) as usize;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn hardware_error_bits_read_as_their_names() {
+        assert_eq!(hardware_error_names(0x20), "overload");
+        assert_eq!(hardware_error_names(0x01 | 0x04), "input voltage, overheating");
+        assert_eq!(hardware_error_names(0x08 | 0x10), "encoder, electrical shock");
+        assert_eq!(hardware_error_names(0x42), "bit 0x02, bit 0x40");
+        assert_eq!(hardware_error_names(0), "");
+    }
+}

@@ -9,13 +9,18 @@ use crate::controller::Controller;
 use crate::gait::JOINT_COUNT;
 
 use super::config::RobotConfig;
-use super::error::{DynamixelError, FaultCause, HardwareFault, ShutdownReport, StartupRefusal, WrongModel};
+use super::error::{DynamixelError, FaultCause, HardwareFault, ShutdownReport};
 use super::pulley::CableServo;
 use super::registers::{
-    EXTENDED_POSITION_RANGE_TICKS, LOAD_FULL_SCALE, MODEL_2XL430_W250, STATE_BLOCK_LEN,
-    STATE_BLOCK_POSITION_AT, WATCHDOG_TRIPPED, address,
+    EXTENDED_POSITION_RANGE_TICKS, LOAD_FULL_SCALE, STATE_BLOCK_LEN, STATE_BLOCK_POSITION_AT,
+    WATCHDOG_TRIPPED, address,
 };
-use super::transfer::{self, DynamixelBus, ReplyFault, ServoOutcome, ServoReply};
+use super::retry::{RetryPolicy, RetryingBus};
+use super::startup::StartUp;
+use super::tally::{
+    CorruptReplies, NOISE_WINDOW_READS, NoiseReport, NoiseSpan, NoiseWindow, ReplyCounts, ReplyTally,
+};
+use super::transfer::{DynamixelBus, ReplyFault, ServoOutcome, ServoReply};
 
 /// Servo axes on the robot: two per joint.
 pub const SERVO_COUNT: usize = 2 * JOINT_COUNT;
@@ -39,7 +44,12 @@ pub enum StartMode {
 
 enum State {
     Running,
-    Faulted { cause: FaultCause, shutdown: ShutdownReport },
+    /// `replies`: the tally at the fault, before the shutdown's read-backs.
+    Faulted {
+        cause: FaultCause,
+        shutdown: ShutdownReport,
+        replies: ReplyTally,
+    },
     Off,
 }
 
@@ -47,13 +57,16 @@ enum State {
 ///
 /// Built by [`DynamixelRobot::start`]. Each [`CableActuator::read`] is one sync read of Present
 /// Load, Velocity and Position (126..136) with its own deadline and `read_retries` retries of
-/// the servos that failed; a servo that missed its read keeps its last reading and counts a
-/// miss. It faults (and shuts down at once) on `max_missed_reads` consecutive misses, an alert
-/// bit, a non-zero Hardware Error Status, Present Temperature at the limit, or a fired Bus
+/// the servos whose reply was missing or corrupt ([`RetryPolicy::per_tick`]); a servo that
+/// missed its read keeps its last reading and counts a miss. Every reply is counted per servo
+/// ([`DynamixelRobot::replies`]). It faults (and shuts down at once) on `max_missed_reads`
+/// consecutive misses, more than `max_corrupt_fraction` of the replies of the last
+/// [`NOISE_WINDOW_READS`] reads corrupt ("bus too noisy"), a non-zero Hardware Error Status (or
+/// an alert bit whose register cannot be read), Present Temperature at the limit, or a fired Bus
 /// Watchdog. [`CableActuator::command`] is one sync write of Goal Position. Dropping the robot
 /// (also while unwinding from a panic) shuts it down.
 pub struct DynamixelRobot {
-    bus: DynamixelBus,
+    bus: RetryingBus,
     config: RobotConfig,
     mode: StartMode,
     geometry: CableGeometry,
@@ -61,7 +74,14 @@ pub struct DynamixelRobot {
     servos: [CablePair<CableServo>; JOINT_COUNT],
     /// Bus order: joint 1 left, joint 1 right, ..., joint 5 right.
     ids: [u8; SERVO_COUNT],
-    attempt_timeout: Duration,
+    /// A tick's read.
+    tick: RetryPolicy,
+    /// Shutdown and the read behind an alert bit: no tick to keep.
+    patient: RetryPolicy,
+    /// The replies of the last reads, against `max_corrupt_fraction`.
+    noise: NoiseWindow,
+    /// How start-up's replies went.
+    start_up_replies: ReplyTally,
     last_reading: RobotReading,
     /// Consecutive missed reads, bus order.
     missed: [u32; SERVO_COUNT],
@@ -107,86 +127,19 @@ pub fn bus_from_port(serial: dynamixel2::serial2::SerialPort) -> Result<Dynamixe
     })
 }
 
-/// Pings every ID, checks the model, and reads Hardware Error Status; writes nothing.
-pub(super) fn check_servos(bus: &mut DynamixelBus, ids: &[u8], timeout: Duration) -> StartupRefusal {
-    let mut refusal = StartupRefusal::default();
-    for &id in ids {
-        match transfer::ping(bus, id, timeout) {
-            Err(_) => refusal.missing.push(id),
-            Ok((model, _, _)) if model != MODEL_2XL430_W250 => {
-                refusal.wrong_model.push(WrongModel { id, model })
-            }
-            Ok((_, _, alert)) => {
-                let status = transfer::read(bus, id, address::HARDWARE_ERROR_STATUS, 1, timeout)
-                    .ok()
-                    .map(|reply| reply.data[0]);
-                if alert || status != Some(0) {
-                    refusal.hardware_error.push(HardwareFault { id, status });
-                }
-            }
-        }
-    }
-    refusal.missing.sort_unstable();
-    refusal.wrong_model.sort_unstable_by_key(|servo| servo.id);
-    refusal.hardware_error.sort_unstable_by_key(|servo| servo.id);
-    refusal
-}
-
-/// One start-up write that must be acknowledged.
-fn setup_write(
-    bus: &mut DynamixelBus,
-    id: u8,
-    at: u16,
-    data: &[u8],
-    step: &'static str,
-) -> Result<(), DynamixelError> {
-    transfer::write(bus, id, at, data, SETUP_TIMEOUT).map(drop).map_err(|fault| DynamixelError::Setup {
-        step,
-        id,
-        fault,
-    })
-}
-
-/// One start-up read that must succeed.
-fn setup_read(
-    bus: &mut DynamixelBus,
-    id: u8,
-    at: u16,
-    count: u16,
-    step: &'static str,
-) -> Result<Vec<u8>, DynamixelError> {
-    transfer::read(bus, id, at, count, SETUP_TIMEOUT)
-        .map(|reply| reply.data)
-        .map_err(|fault| DynamixelError::Setup { step, id, fault })
-}
-
-/// An EEPROM write only if the value differs (EEPROM has limited write cycles).
-fn setup_eeprom(
-    bus: &mut DynamixelBus,
-    id: u8,
-    at: u16,
-    data: &[u8],
-    step: &'static str,
-) -> Result<(), DynamixelError> {
-    if setup_read(bus, id, at, data.len() as u16, step)? != data {
-        setup_write(bus, id, at, data, step)?;
-    }
-    Ok(())
-}
-
 fn read_i32(bytes: &[u8]) -> i32 {
     i32::from_le_bytes([bytes[0], bytes[1], bytes[2], bytes[3]])
 }
 
-/// Torque off on every servo (sync write), then Torque Enable read back; servos not confirmed are
-/// written once more, one by one, and read again.
-pub(super) fn switch_torque_off(bus: &mut DynamixelBus, ids: &[u8], timeout: Duration) -> ShutdownReport {
+/// Torque off on every servo (sync write), then Torque Enable read back (under `policy`);
+/// servos not confirmed are written once more, one by one, and read again.
+pub(super) fn switch_torque_off(bus: &mut RetryingBus, ids: &[u8], policy: RetryPolicy) -> ShutdownReport {
     let off: Vec<(u8, [u8; 1])> = ids.iter().map(|&id| (id, [0])).collect();
-    let _unconfirmed_until_read_back = transfer::sync_write(bus, address::TORQUE_ENABLE, &off);
+    let _unconfirmed_until_read_back = bus.sync_write(address::TORQUE_ENABLE, &off);
     let mut report = ShutdownReport::default();
     let mut pending: Vec<u8> = ids.to_vec();
     for attempt in 0..2 {
-        let outcomes = transfer::sync_read(bus, &pending, address::TORQUE_ENABLE, 1, timeout);
+        let outcomes = bus.sync_read(&pending, address::TORQUE_ENABLE, 1, policy);
         let mut still_pending = Vec::new();
         for (&id, outcome) in pending.iter().zip(outcomes) {
             match outcome {
@@ -201,7 +154,7 @@ pub(super) fn switch_torque_off(bus: &mut DynamixelBus, ids: &[u8], timeout: Dur
         if attempt == 0 {
             for &id in &pending {
                 let _confirmed_by_the_next_read =
-                    transfer::write(bus, id, address::TORQUE_ENABLE, &[0], timeout);
+                    bus.write(id, address::TORQUE_ENABLE, &[0], RetryPolicy::ONCE);
             }
         }
     }
@@ -222,59 +175,74 @@ impl DynamixelRobot {
         Self::start(open_bus(&config.port, config.baud)?, config, controller, mode)
     }
 
-    /// Start-up: returns a ready robot, or an error naming exactly which IDs are missing, of the
-    /// wrong model or faulted, with nothing written to the bus.
+    /// Start-up: returns a ready robot, or an error naming exactly which IDs did not answer,
+    /// answered corrupt, are of the wrong model or faulted, with nothing written to the bus.
+    ///
+    /// Every exchange is retried on a missing or corrupt reply under [`RetryPolicy::patient`],
+    /// the attempts the loop would give a servo before faulting on it; only then is it a failure.
     ///
     /// 1. Ping every configured ID, check Model Number 1090 and Hardware Error Status 0.
     /// 2. Per servo, with torque off: clear the Bus Watchdog, Operating Mode (first: it resets the
-    ///    profiles), PWM Limit, Temperature Limit (EEPROM, written only if different), Profile
-    ///    Acceleration and Velocity; read the position limits (position mode) and Present Position.
-    /// 3. [`StartMode::Live`] only: Goal Position := Present Position, torque on (read back),
-    ///    Bus Watchdog armed. From here the watchdog runs: call the first read within `watchdog_ms`.
+    ///    profiles), PWM Limit, Temperature Limit (EEPROM, written only if different and then
+    ///    confirmed by reading back), Profile Acceleration and Velocity; read the position limits
+    ///    (position mode) and Present Position.
+    /// 3. Refuse ([`DynamixelError::TooNoisy`]) if more than `max_corrupt_fraction` of the
+    ///    replies so far were corrupt: the loop would stop on such a bus.
+    /// 4. [`StartMode::Live`] only: Goal Position := Present Position, torque on (confirmed by
+    ///    reading back; written again only if it did not take), Bus Watchdog armed. From here the
+    ///    watchdog runs: call the first read within `watchdog_ms`.
     ///
     /// Goals are clamped to the controller's [`Controller::goal_range_m`] and to the encoder range;
     /// the cable length at straight is `2 Lj` of the controller's geometry.
     pub fn start(
-        mut bus: DynamixelBus,
+        bus: DynamixelBus,
         config: &RobotConfig,
         controller: &Controller,
         mode: StartMode,
     ) -> Result<Self, DynamixelError> {
         config.validate()?;
         let ids = config.ids();
-        let refusal = check_servos(&mut bus, &ids, SETUP_TIMEOUT);
+        let mut bus = RetryingBus::new(bus, SETUP_TIMEOUT);
+        let patient = RetryPolicy::patient(config);
+        let mut start_up = StartUp { bus: &mut bus, policy: patient };
+        let refusal = start_up.check(&ids)?;
         if !refusal.is_empty() {
             return Err(DynamixelError::Refused(refusal));
         }
         let mut encoder_range_ticks = [(0, 0); SERVO_COUNT];
         let mut present_ticks = [0; SERVO_COUNT];
         for (slot, &id) in ids.iter().enumerate() {
-            setup_write(&mut bus, id, address::TORQUE_ENABLE, &[0], "torque off")?;
-            setup_write(&mut bus, id, address::BUS_WATCHDOG, &[0], "clear bus watchdog")?;
-            setup_eeprom(&mut bus, id, address::OPERATING_MODE, &[config.operating_mode], "operating mode")?;
-            setup_eeprom(&mut bus, id, address::PWM_LIMIT, &config.pwm_limit.to_le_bytes(), "PWM limit")?;
-            setup_eeprom(
-                &mut bus,
+            start_up.write(id, address::TORQUE_ENABLE, &[0], "torque off")?;
+            start_up.write(id, address::BUS_WATCHDOG, &[0], "clear bus watchdog")?;
+            start_up.eeprom(id, address::OPERATING_MODE, &[config.operating_mode], "operating mode")?;
+            start_up.eeprom(id, address::PWM_LIMIT, &config.pwm_limit.to_le_bytes(), "PWM limit")?;
+            start_up.eeprom(
                 id,
                 address::TEMPERATURE_LIMIT,
                 &[config.temperature_limit_c],
                 "temperature limit",
             )?;
             let acceleration = config.profile_acceleration.to_le_bytes();
-            setup_write(&mut bus, id, address::PROFILE_ACCELERATION, &acceleration, "profile acceleration")?;
+            start_up.write(id, address::PROFILE_ACCELERATION, &acceleration, "profile acceleration")?;
             let velocity = config.profile_velocity.to_le_bytes();
-            setup_write(&mut bus, id, address::PROFILE_VELOCITY, &velocity, "profile velocity")?;
+            start_up.write(id, address::PROFILE_VELOCITY, &velocity, "profile velocity")?;
             encoder_range_ticks[slot] = if config.operating_mode == 4 {
                 (-EXTENDED_POSITION_RANGE_TICKS, EXTENDED_POSITION_RANGE_TICKS)
             } else {
                 let highest =
-                    read_i32(&setup_read(&mut bus, id, address::MAX_POSITION_LIMIT, 4, "position limits")?);
+                    read_i32(&start_up.read(id, address::MAX_POSITION_LIMIT, 4, "position limits")?);
                 let lowest =
-                    read_i32(&setup_read(&mut bus, id, address::MIN_POSITION_LIMIT, 4, "position limits")?);
+                    read_i32(&start_up.read(id, address::MIN_POSITION_LIMIT, 4, "position limits")?);
                 (lowest, highest)
             };
             present_ticks[slot] =
-                read_i32(&setup_read(&mut bus, id, address::PRESENT_POSITION, 4, "present position")?);
+                read_i32(&start_up.read(id, address::PRESENT_POSITION, 4, "present position")?);
+        }
+        let replies = bus.tally().total();
+        if let Some(report) =
+            NoiseReport::judge(NoiseSpan::StartUp, replies, config.max_corrupt_fraction, bus.tally())
+        {
+            return Err(DynamixelError::TooNoisy(report));
         }
 
         let geometry = controller.config().policy.geometry;
@@ -293,7 +261,11 @@ impl DynamixelRobot {
             geometry,
             servos,
             ids,
-            attempt_timeout: Duration::from_secs_f64(config.attempt_timeout_s()),
+            tick: RetryPolicy::per_tick(config),
+            patient,
+            // Counts from 0: start-up's replies are taken out of the tally below.
+            noise: NoiseWindow::new(NOISE_WINDOW_READS, ReplyCounts::default()),
+            start_up_replies: ReplyTally::default(),
             last_reading: RobotReading::default(),
             missed: [0; SERVO_COUNT],
             last_fault: Default::default(),
@@ -311,15 +283,16 @@ impl DynamixelRobot {
             // From here on a failure drops `robot`, which switches torque off again.
             robot.power_up(&present_ticks)?;
         }
+        robot.start_up_replies = robot.bus.take_tally();
+        robot.bus.timeout = Duration::from_secs_f64(config.attempt_timeout_s());
         Ok(robot)
     }
 
     /// Goal := present, torque on (confirmed), watchdog armed.
     fn power_up(&mut self, present_ticks: &[i32; SERVO_COUNT]) -> Result<(), DynamixelError> {
-        let bus = &mut self.bus;
+        let mut start_up = StartUp { bus: &mut self.bus, policy: self.patient };
         for (slot, &id) in self.ids.iter().enumerate() {
-            setup_write(
-                bus,
+            start_up.write(
                 id,
                 address::GOAL_POSITION,
                 &present_ticks[slot].to_le_bytes(),
@@ -327,18 +300,11 @@ impl DynamixelRobot {
             )?;
         }
         for &id in &self.ids {
-            setup_write(bus, id, address::TORQUE_ENABLE, &[1], "torque on")?;
-            if setup_read(bus, id, address::TORQUE_ENABLE, 1, "torque on")? != [1] {
-                return Err(DynamixelError::Setup {
-                    step: "torque on",
-                    id,
-                    fault: ReplyFault::ErrorStatus(1),
-                });
-            }
+            start_up.confirmed(id, address::TORQUE_ENABLE, &[1], "torque on")?;
         }
         let units = self.config.watchdog_units();
         for &id in &self.ids {
-            setup_write(bus, id, address::BUS_WATCHDOG, &[units], "arm bus watchdog")?;
+            start_up.write(id, address::BUS_WATCHDOG, &[units], "arm bus watchdog")?;
         }
         Ok(())
     }
@@ -379,10 +345,24 @@ impl DynamixelRobot {
         self.commanded_m
     }
 
+    /// How every servo's replies went since start-up (to the fault, if it faulted: the
+    /// shutdown's read-backs are not the run's).
+    pub fn replies(&self) -> &ReplyTally {
+        match &self.state {
+            State::Faulted { replies, .. } => replies,
+            _ => self.bus.tally(),
+        }
+    }
+
+    /// How every servo's replies went during start-up.
+    pub fn start_up_replies(&self) -> &ReplyTally {
+        &self.start_up_replies
+    }
+
     /// Why the robot stopped, with its shutdown report, if it faulted.
     pub fn fault(&self) -> Option<(&FaultCause, &ShutdownReport)> {
         match &self.state {
-            State::Faulted { cause, shutdown } => Some((cause, shutdown)),
+            State::Faulted { cause, shutdown, .. } => Some((cause, shutdown)),
             _ => None,
         }
     }
@@ -391,7 +371,7 @@ impl DynamixelRobot {
     /// fault, returns the report of the shutdown that fault already made.
     pub fn shut_down(mut self) -> ShutdownReport {
         let report = match std::mem::replace(&mut self.state, State::Off) {
-            State::Running => switch_torque_off(&mut self.bus, &self.ids, self.attempt_timeout),
+            State::Running => switch_torque_off(&mut self.bus, &self.ids, self.patient),
             State::Faulted { shutdown, .. } => shutdown,
             State::Off => ShutdownReport::default(),
         };
@@ -402,11 +382,11 @@ impl DynamixelRobot {
     fn ensure_running(&self) -> Result<(), DynamixelError> {
         match &self.state {
             State::Running => Ok(()),
-            State::Faulted { cause, shutdown } => {
-                Err(DynamixelError::Fault { cause: cause.clone(), shutdown: shutdown.clone() })
+            State::Faulted { cause, shutdown, .. } => {
+                Err(DynamixelError::Fault { cause: Box::new(cause.clone()), shutdown: shutdown.clone() })
             }
             State::Off => Err(DynamixelError::Fault {
-                cause: FaultCause::Port(ReplyFault::Port("the robot was shut down".into())),
+                cause: Box::new(FaultCause::Port(ReplyFault::Port("the robot was shut down".into()))),
                 shutdown: ShutdownReport::default(),
             }),
         }
@@ -414,41 +394,51 @@ impl DynamixelRobot {
 
     /// Shuts down on `cause` and returns the error to report.
     fn fault_with(&mut self, cause: FaultCause) -> DynamixelError {
-        let shutdown = switch_torque_off(&mut self.bus, &self.ids, self.attempt_timeout);
-        self.state = State::Faulted { cause: cause.clone(), shutdown: shutdown.clone() };
-        DynamixelError::Fault { cause, shutdown }
+        let replies = self.bus.tally().clone();
+        let shutdown = switch_torque_off(&mut self.bus, &self.ids, self.patient);
+        self.state = State::Faulted { cause: cause.clone(), shutdown: shutdown.clone(), replies };
+        DynamixelError::Fault { cause: Box::new(cause), shutdown }
     }
 
-    /// Faults on servo `id`'s alert bit, with its Hardware Error Status if it can be read.
-    fn hardware_fault(&mut self, id: u8) -> DynamixelError {
-        let status =
-            transfer::read(&mut self.bus, id, address::HARDWARE_ERROR_STATUS, 1, self.attempt_timeout)
-                .ok()
-                .map(|reply| reply.data[0]);
-        self.fault_with(FaultCause::HardwareError(HardwareFault { id, status }))
+    /// Servo `id` raised its alert bit: faults if its Hardware Error Status reads non-zero (or
+    /// cannot be read); carries on if it reads 0, since the register, not the bit, is the fault.
+    fn confirm_alert(&mut self, id: u8) -> Result<(), DynamixelError> {
+        match self.bus.read(id, address::HARDWARE_ERROR_STATUS, 1, self.patient) {
+            Ok(reply) if reply.data[0] == 0 => Ok(()),
+            Ok(reply) => {
+                let fault = HardwareFault { id, status: reply.data[0] };
+                Err(self.fault_with(FaultCause::HardwareError(fault)))
+            }
+            Err(fault) => Err(self.fault_with(FaultCause::AlertUnread { id, fault })),
+        }
+    }
+
+    /// [`DynamixelRobot::confirm_alert`] for the first reply with the alert bit, if any.
+    fn confirm_alerts<'a>(
+        &mut self,
+        replies: impl IntoIterator<Item = &'a ServoReply>,
+    ) -> Result<(), DynamixelError> {
+        match replies.into_iter().find(|reply| reply.alert) {
+            Some(reply) => self.confirm_alert(reply.id),
+            None => Ok(()),
+        }
     }
 
     /// The state block of one servo by two single-register reads: the workaround for dynamixel2
     /// 0.9.1's unstuffing of FF FF FF FD, which no single register of the block can contain.
     fn read_block_by_register(&mut self, id: u8) -> ServoOutcome {
-        let load = transfer::read(&mut self.bus, id, address::PRESENT_LOAD, 2, self.attempt_timeout)?;
-        let position = transfer::read(&mut self.bus, id, address::PRESENT_POSITION, 4, self.attempt_timeout)?;
+        let load = self.bus.read(id, address::PRESENT_LOAD, 2, RetryPolicy::ONCE)?;
+        let position = self.bus.read(id, address::PRESENT_POSITION, 4, RetryPolicy::ONCE)?;
         let mut data = vec![0; usize::from(STATE_BLOCK_LEN)];
         data[..2].copy_from_slice(&load.data);
         data[STATE_BLOCK_POSITION_AT..].copy_from_slice(&position.data);
         Ok(ServoReply { id, alert: load.alert || position.alert, data })
     }
 
-    /// Sync read of the state block of `slots`, with the stuffing workaround applied.
-    fn read_blocks(&mut self, slots: &[usize]) -> Vec<ServoOutcome> {
-        let ids: Vec<u8> = slots.iter().map(|&slot| self.ids[slot]).collect();
-        let mut outcomes = transfer::sync_read(
-            &mut self.bus,
-            &ids,
-            address::PRESENT_LOAD,
-            STATE_BLOCK_LEN,
-            self.attempt_timeout,
-        );
+    /// Sync read of every servo's state block, retried per tick, with the stuffing workaround.
+    fn read_blocks(&mut self) -> Vec<ServoOutcome> {
+        let ids = self.ids;
+        let mut outcomes = self.bus.sync_read(&ids, address::PRESENT_LOAD, STATE_BLOCK_LEN, self.tick);
         for (outcome, &id) in outcomes.iter_mut().zip(&ids) {
             if matches!(outcome, Err(ReplyFault::WrongLength { .. })) {
                 *outcome = self.read_block_by_register(id);
@@ -457,23 +447,24 @@ impl DynamixelRobot {
         outcomes
     }
 
+    /// Faults if more than `max_corrupt_fraction` of the replies since the read
+    /// [`NOISE_WINDOW_READS`] ago were corrupt.
+    fn check_noise(&mut self) -> Result<(), DynamixelError> {
+        let Some(window) = self.noise.close_read(self.bus.tally().total()) else {
+            return Ok(());
+        };
+        let span = NoiseSpan::LastReads(NOISE_WINDOW_READS);
+        match NoiseReport::judge(span, window, self.config.max_corrupt_fraction, self.bus.tally()) {
+            Some(report) => Err(self.fault_with(FaultCause::BusTooNoisy(report))),
+            None => Ok(()),
+        }
+    }
+
     /// One tick's read: see the type's docs.
     fn read_servos(&mut self) -> Result<RobotReading, DynamixelError> {
         self.ensure_running()?;
-        let every_slot: Vec<usize> = (0..SERVO_COUNT).collect();
-        let mut outcomes = self.read_blocks(&every_slot);
-        for _ in 0..self.config.read_retries {
-            let failed: Vec<usize> = (0..SERVO_COUNT).filter(|&slot| outcomes[slot].is_err()).collect();
-            if failed.is_empty() {
-                break;
-            }
-            for (slot, outcome) in failed.iter().zip(self.read_blocks(&failed)) {
-                outcomes[*slot] = outcome;
-            }
-        }
-        if let Some(id) = outcomes.iter().flatten().find(|reply| reply.alert).map(|reply| reply.id) {
-            return Err(self.hardware_fault(id));
-        }
+        let outcomes = self.read_blocks();
+        self.confirm_alerts(outcomes.iter().flatten())?;
         for (slot, outcome) in outcomes.into_iter().enumerate() {
             let (joint, side) = joint_side(slot);
             match outcome {
@@ -493,13 +484,19 @@ impl DynamixelRobot {
                 }
             }
         }
+        self.check_noise()?;
         let limit = self.config.max_missed_reads;
         let mut at_limit: Vec<usize> = (0..SERVO_COUNT).filter(|&slot| self.missed[slot] >= limit).collect();
         if !at_limit.is_empty() {
             at_limit.sort_by_key(|&slot| self.ids[slot]);
             let last = self.last_fault[at_limit[0]].clone().unwrap_or(ReplyFault::NoReply);
+            let corrupt = if matches!(last, ReplyFault::Corrupt | ReplyFault::Unread) {
+                self.bus.tally().corrupt()
+            } else {
+                CorruptReplies::default()
+            };
             let ids = at_limit.iter().map(|&slot| self.ids[slot]).collect();
-            return Err(self.fault_with(FaultCause::MissedReads { ids, consecutive: limit, last }));
+            return Err(self.fault_with(FaultCause::MissedReads { ids, consecutive: limit, last, corrupt }));
         }
         let monitor_slot = self.reads % MONITOR_CYCLE_READS;
         self.reads += 1;
@@ -512,14 +509,14 @@ impl DynamixelRobot {
         Ok(self.last_reading)
     }
 
-    /// One-byte sync read of `at` from every servo; the replies that arrived, sorted by ID.
+    /// One-byte sync read of `at` from every servo, once (the tick's budget has no room to
+    /// repeat it: a servo missed here is checked next cycle); the intact replies, sorted by ID.
     fn monitor_read(&mut self, at: u16) -> Result<Vec<ServoReply>, DynamixelError> {
-        let outcomes = transfer::sync_read(&mut self.bus, &self.ids, at, 1, self.attempt_timeout);
+        let ids = self.ids;
+        let outcomes = self.bus.sync_read(&ids, at, 1, RetryPolicy::ONCE);
         let mut replies: Vec<ServoReply> = outcomes.into_iter().flatten().collect();
         replies.sort_by_key(|reply| reply.id);
-        if let Some(id) = replies.iter().find(|reply| reply.alert).map(|reply| reply.id) {
-            return Err(self.hardware_fault(id));
-        }
+        self.confirm_alerts(&replies)?;
         Ok(replies)
     }
 
@@ -546,7 +543,7 @@ impl DynamixelRobot {
     fn check_hardware_status(&mut self) -> Result<(), DynamixelError> {
         let replies = self.monitor_read(address::HARDWARE_ERROR_STATUS)?;
         if let Some(faulted) = replies.iter().find(|reply| reply.data[0] != 0) {
-            let fault = HardwareFault { id: faulted.id, status: Some(faulted.data[0]) };
+            let fault = HardwareFault { id: faulted.id, status: faulted.data[0] };
             return Err(self.fault_with(FaultCause::HardwareError(fault)));
         }
         Ok(())
@@ -564,7 +561,7 @@ impl DynamixelRobot {
             values[slot] = (servo.id, ticks.to_le_bytes());
         }
         if self.mode == StartMode::Live {
-            if let Err(fault) = transfer::sync_write(&mut self.bus, address::GOAL_POSITION, &values) {
+            if let Err(fault) = self.bus.sync_write(address::GOAL_POSITION, &values) {
                 return Err(self.fault_with(FaultCause::Port(fault)));
             }
         }
@@ -593,8 +590,7 @@ impl Drop for DynamixelRobot {
     /// torque off.
     fn drop(&mut self) {
         if matches!(self.state, State::Running) {
-            let _best_effort_while_dropping =
-                switch_torque_off(&mut self.bus, &self.ids, self.attempt_timeout);
+            let _best_effort_while_dropping = switch_torque_off(&mut self.bus, &self.ids, self.patient);
             self.state = State::Off;
         }
     }

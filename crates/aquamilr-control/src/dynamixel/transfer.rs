@@ -6,15 +6,18 @@
 //!   more than half a 20 Hz period, twice with a retry: here each exchange gets its own timeout;
 //! - its sync read matches replies to IDs in list order, so one absent servo shifts every later
 //!   reply into the wrong slot (wrong packet ID errors): here replies are matched by packet ID;
-//! - its plain `sync_read_*` drops per-servo errors: here every listed servo gets an outcome.
+//! - its plain `sync_read_*` drops per-servo errors: here every listed servo gets an outcome;
+//! - it drops the ID of a corrupt packet: here a corrupt reply goes to the servo whose turn it was;
+//! - a false header before a reply (line noise) makes it announce a full buffer and read nothing
+//!   more until the next instruction: here that ends the exchange ([`ReplyFault::Unread`]).
 //!
 //! Its unstuffing defect (FF FF FF FD keeps the stuffed FD) shows up here as
 //! [`ReplyFault::WrongLength`]; the robot's read falls back to one-register reads for that servo.
 
 use std::time::{Duration, Instant};
 
+use dynamixel2::ReadError;
 use dynamixel2::instructions::{instruction_id, packet_id};
-use dynamixel2::{InvalidMessage, ReadError};
 
 /// The host side of the bus: dynamixel2 over a serial port, with 1 KiB buffers.
 pub type DynamixelBus = dynamixel2::Bus<Vec<u8>, Vec<u8>>;
@@ -25,10 +28,14 @@ pub enum ReplyFault {
     /// Nothing arrived from it before the exchange's deadline.
     #[error("no reply before the deadline")]
     NoReply,
-    /// A reply failed its CRC or was malformed (its ID is then unknown, so every unanswered servo
-    /// of that exchange gets this).
+    /// Its reply failed the CRC or the framing. The ID of a corrupt packet cannot be trusted: in a
+    /// sync read it is the servo whose turn it was (servos answer in list order).
     #[error("corrupt reply (CRC or framing)")]
     Corrupt,
+    /// Its reply was not read: an earlier reply of the same exchange broke the framing, and
+    /// dynamixel2 reads nothing more until the next instruction.
+    #[error("reply not read (the exchange broke off at an earlier corrupt reply)")]
+    Unread,
     /// The servo answered with a non-zero error code (low 7 bits of ERR: 1 result fail,
     /// 2 instruction, 3 CRC, 4 data range, 5 data length, 6 data limit, 7 access).
     #[error("servo refused the instruction: error code {0}")]
@@ -65,8 +72,23 @@ fn is_timeout(error: &std::io::Error) -> bool {
     matches!(error.kind(), std::io::ErrorKind::TimedOut | std::io::ErrorKind::WouldBlock)
 }
 
+/// What arrived in an exchange, in arrival order.
+enum Arrival {
+    /// An intact reply, matched to its slot by packet ID.
+    Reply(usize),
+    /// A reply whose sender is unknown: corrupt, or a refusal (dynamixel2 drops the packet of a
+    /// non-zero error code).
+    Unattributed(ReplyFault),
+}
+
 /// Sends one instruction and collects the replies of `repliers` (each `reply_len` data bytes)
 /// until all have answered or `timeout` has passed. Outcomes are in `repliers` order.
+///
+/// An intact reply goes to the servo with its packet ID. A corrupt one (or a refusal, whose ID
+/// dynamixel2 drops) goes to the first servo after the last one heard that has not answered:
+/// servos answer in list order, so that is whose turn it was. Framing that breaks off (a false
+/// header announcing more bytes than the buffer holds) ends the exchange: the servos not heard
+/// by then get [`ReplyFault::Unread`].
 pub fn exchange(
     bus: &mut DynamixelBus,
     target: u8,
@@ -83,10 +105,9 @@ pub fn exchange(
         return vec![Err(ReplyFault::Port(error.to_string())); repliers.len()];
     }
     let mut outcomes: Vec<Option<ServoOutcome>> = vec![None; repliers.len()];
-    let mut answered = 0;
-    let mut unattributed: Option<ReplyFault> = None;
-    let mut unattributed_count = 0;
-    while answered + unattributed_count < repliers.len() {
+    let mut arrivals = Vec::new();
+    let mut unheard = ReplyFault::NoReply;
+    while arrivals.len() < repliers.len() {
         match bus.read_status_response_deadline(deadline) {
             Ok(packet) => {
                 let slot = repliers
@@ -101,31 +122,51 @@ pub fn exchange(
                     } else {
                         Err(ReplyFault::WrongLength { expected: reply_len, actual: data.len() })
                     });
-                    answered += 1;
+                    arrivals.push(Arrival::Reply(slot));
                 }
             }
             Err(ReadError::Io(error)) if is_timeout(&error) => break,
             Err(ReadError::MotorError(error)) => {
-                unattributed = Some(ReplyFault::ErrorStatus(error.error_number()));
-                unattributed_count += 1;
+                arrivals.push(Arrival::Unattributed(ReplyFault::ErrorStatus(error.error_number())));
             }
-            Err(ReadError::InvalidMessage(InvalidMessage::InvalidInstruction(_)))
-            | Err(ReadError::InvalidMessage(_)) => {
-                unattributed = Some(ReplyFault::Corrupt);
-                unattributed_count += 1;
-            }
+            Err(ReadError::InvalidMessage(_)) => arrivals.push(Arrival::Unattributed(ReplyFault::Corrupt)),
             Err(ReadError::BufferFull(_)) => {
-                unattributed = Some(ReplyFault::Corrupt);
+                arrivals.push(Arrival::Unattributed(ReplyFault::Corrupt));
+                unheard = ReplyFault::Unread;
+                if arrivals.len() < repliers.len() {
+                    wait_out(deadline);
+                }
                 break;
             }
             Err(ReadError::Io(error)) => {
-                unattributed = Some(ReplyFault::Port(error.to_string()));
+                unheard = ReplyFault::Port(error.to_string());
                 break;
             }
         }
     }
-    let missing = unattributed.unwrap_or(ReplyFault::NoReply);
-    outcomes.into_iter().map(|outcome| outcome.unwrap_or_else(|| Err(missing.clone()))).collect()
+    let mut turn = 0;
+    for arrival in arrivals {
+        match arrival {
+            Arrival::Reply(slot) => turn = slot + 1,
+            Arrival::Unattributed(fault) => {
+                let sender = (turn..repliers.len()).chain(0..turn).find(|&slot| outcomes[slot].is_none());
+                if let Some(slot) = sender {
+                    outcomes[slot] = Some(Err(fault));
+                    turn = slot + 1;
+                }
+            }
+        }
+    }
+    outcomes.into_iter().map(|outcome| outcome.unwrap_or_else(|| Err(unheard.clone()))).collect()
+}
+
+/// Waits out an exchange whose framing broke off while servos were still to answer: the next
+/// instruction would collide with their replies on a real bus, and what arrived late would be
+/// read as the next exchange's (the next instruction discards what arrived before it).
+fn wait_out(deadline: Instant) {
+    if let Some(left) = deadline.checked_duration_since(Instant::now()) {
+        std::thread::sleep(left);
+    }
 }
 
 /// The single outcome of a unicast exchange.
@@ -186,23 +227,45 @@ pub fn sync_write<const N: usize>(
     .map_err(|error| ReplyFault::Port(error.to_string()))
 }
 
-/// Broadcast ping: every reply until `timeout`, as `(id, model, firmware)`; corrupt replies are
-/// skipped (dynamixel2's `scan` stops at the first one).
-pub fn broadcast_ping(bus: &mut DynamixelBus, timeout: Duration) -> Result<Vec<(u8, u16, u8)>, ReplyFault> {
+/// What a broadcast ping heard.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct BroadcastPing {
+    /// Every intact reply, as `(id, model, firmware)`, in arrival order.
+    pub found: Vec<(u8, u16, u8)>,
+    /// Replies that arrived corrupt (their sender unknown). A framing that broke off ends the
+    /// listening: the servos after it are not heard.
+    pub corrupt: u32,
+}
+
+/// Broadcast ping: every reply until `timeout`. Corrupt replies are counted, not fatal
+/// (dynamixel2's `scan` stops at the first one).
+pub fn broadcast_ping(bus: &mut DynamixelBus, timeout: Duration) -> Result<BroadcastPing, ReplyFault> {
     let deadline = Instant::now() + timeout;
     bus.write_instruction(packet_id::BROADCAST, instruction_id::PING, 0, |_| ())
         .map_err(|error| ReplyFault::Port(error.to_string()))?;
-    let mut found = Vec::new();
+    let mut heard = BroadcastPing::default();
     loop {
         match bus.read_status_response_deadline(deadline) {
             Ok(packet) => {
+                // Anything but a ping reply is stale: skip it.
                 if let [model_low, model_high, firmware] = *packet.parameters() {
-                    found.push((packet.packet_id(), u16::from_le_bytes([model_low, model_high]), firmware));
+                    heard.found.push((
+                        packet.packet_id(),
+                        u16::from_le_bytes([model_low, model_high]),
+                        firmware,
+                    ));
                 }
             }
-            Err(ReadError::Io(error)) if is_timeout(&error) => return Ok(found),
+            Err(ReadError::Io(error)) if is_timeout(&error) => return Ok(heard),
             Err(ReadError::Io(error)) => return Err(ReplyFault::Port(error.to_string())),
-            Err(_corrupt_or_refused) => {}
+            // dynamixel2 reads nothing more until the next instruction.
+            Err(ReadError::BufferFull(_)) => {
+                heard.corrupt += 1;
+                wait_out(deadline);
+                return Ok(heard);
+            }
+            Err(ReadError::InvalidMessage(_)) => heard.corrupt += 1,
+            Err(ReadError::MotorError(_refused_ping)) => {}
         }
     }
 }
