@@ -10,7 +10,7 @@
 
 mod hardware_support;
 
-use hardware_support::{VirtualBusProcess, aquamilr, csv_rows, robot_file, scenario};
+use hardware_support::{VirtualBusProcess, aquamilr, csv_rows, robot_file, run_regular_lattice, scenario};
 
 #[test]
 fn the_robot_workflow_runs_on_the_simulated_robot() {
@@ -24,20 +24,7 @@ fn the_robot_workflow_runs_on_the_simulated_robot() {
     assert_eq!(code, 0, "{stderr}");
     assert_eq!(stdout.lines().filter(|line| line.contains("model 1090")).count(), 10, "{stdout}");
 
-    let args = [
-        "hardware",
-        "run",
-        &regular,
-        "--robot",
-        "robot.json",
-        "--port",
-        "bus",
-        "--duration",
-        "2",
-        "--log",
-        "log",
-    ];
-    let (code, stdout, stderr) = aquamilr(&args, dir.path());
+    let (code, stdout, stderr) = run_regular_lattice(dir.path(), "2");
     assert_eq!(code, 0, "{stderr}");
     assert!(stdout.contains("completed, 40 ticks"), "{stdout}");
     assert!(stdout.contains("torque confirmed off on [1, 2, 3, 4, 5, 6, 7, 8, 9, 10]"), "{stdout}");

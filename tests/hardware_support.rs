@@ -37,6 +37,26 @@ pub fn robot_file(dir: &Path, name: &str, extra: &str) -> PathBuf {
     path
 }
 
+/// The rehearsal's run in `dir`: `hardware run` of the regular lattice for `duration_s` on the
+/// bus linked at `bus`, with the robot file `robot.json` and the log folder `log`.
+pub fn run_regular_lattice(dir: &Path, duration_s: &str) -> (i32, String, String) {
+    let regular = scenario("regular_lattice.json");
+    let args = [
+        "hardware",
+        "run",
+        &regular,
+        "--robot",
+        "robot.json",
+        "--port",
+        "bus",
+        "--duration",
+        duration_s,
+        "--log",
+        "log",
+    ];
+    aquamilr(&args, dir)
+}
+
 /// `aquamilr hardware virtual ARGS --link LINK` running in the background.
 pub struct VirtualBusProcess {
     child: Child,

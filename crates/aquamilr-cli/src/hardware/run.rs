@@ -7,7 +7,7 @@ use std::time::{SystemTime, UNIX_EPOCH};
 use anyhow::Context;
 use aquamilr_control::Controller;
 use aquamilr_control::dynamixel::{
-    DynamixelRobot, RealTimeClock, RobotConfig, RunOutcome, RunReport, StartMode, run as run_loop,
+    DynamixelRobot, RealTimeClock, ReplyTally, RobotConfig, RunOutcome, RunReport, StartMode, run as run_loop,
 };
 use aquamilr_io::{load_scenario, write_atomically};
 use aquamilr_sim::{Model, Scenario};
@@ -135,18 +135,43 @@ pub fn run(args: RobotRunArgs) -> anyhow::Result<()> {
             );
         }
     };
+    let replies = report.replies.total();
     println!(
-        "{}: {ended}, {} ticks ({} overruns), torque confirmed off on {:?} -> {}",
+        "{}: {ended}, {} ticks ({} overruns), {} of {} replies corrupt ({:.1} %), torque confirmed off on {:?} -> {}",
         scenario.name,
         report.ticks_run,
         report.overruns.len(),
+        replies.corrupt,
+        replies.seen(),
+        100.0 * replies.corrupt_fraction(),
         shutdown.confirmed_off,
         log_dir.display()
     );
     Ok(())
 }
 
-/// `run.json`: what ran, on what, and how it ended.
+/// Every servo's replies, sorted by ID, and their sum: `{intact, corrupt, no_reply,
+/// corrupt_fraction, servos: [{id, intact, corrupt, no_reply}]}`.
+fn replies_json(tally: &ReplyTally) -> serde_json::Value {
+    let total = tally.total();
+    let servos: Vec<_> = tally
+        .servos()
+        .iter()
+        .map(|servo| {
+            let counts = servo.replies;
+            json!({"id": servo.id, "intact": counts.intact, "corrupt": counts.corrupt, "no_reply": counts.no_reply})
+        })
+        .collect();
+    json!({
+        "intact": total.intact,
+        "corrupt": total.corrupt,
+        "no_reply": total.no_reply,
+        "corrupt_fraction": total.corrupt_fraction(),
+        "servos": servos,
+    })
+}
+
+/// `run.json`: what ran, on what, how it ended, and how the servos' replies went.
 fn write_summary(
     dir: &Path,
     scenario: &Scenario,
@@ -172,6 +197,10 @@ fn write_summary(
         "outcome": outcome,
         "ticks_run": report.ticks_run,
         "overruns": overruns,
+        "replies": {
+            "start_up": replies_json(&report.start_up_replies),
+            "run": replies_json(&report.replies),
+        },
         "torque_confirmed_off": report.shutdown.confirmed_off,
         "torque_unconfirmed": report.shutdown.unconfirmed,
         "robot": serde_json::from_str::<serde_json::Value>(&robot.to_json())?,

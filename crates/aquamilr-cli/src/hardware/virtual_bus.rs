@@ -1,6 +1,7 @@
 //! `aquamilr hardware virtual`: virtual 2XL430 servos on a pseudo-terminal, served in real time
-//! until killed, optionally the simulated robot's (`--sim`), so the robot workflow can be
-//! rehearsed without a robot.
+//! until killed, optionally the simulated robot's (`--sim`), optionally on a noisy line
+//! (`--spoiled-fraction`), so the robot workflow, and its troubleshooting, can be rehearsed
+//! without a robot.
 
 use std::path::{Path, PathBuf};
 use std::time::Duration;
@@ -8,7 +9,7 @@ use std::time::Duration;
 use anyhow::Context;
 use aquamilr_control::dynamixel::{RobotConfig, SERVO_COUNT};
 use aquamilr_io::load_scenario;
-use aquamilr_servo_bus::{BusConfig, PtyOptions, PtyServer, ServeClock, VirtualBus};
+use aquamilr_servo_bus::{BusConfig, LineNoise, PtyOptions, PtyServer, ServeClock, VirtualBus};
 use aquamilr_sim::Model;
 use aquamilr_sim_bus::SimBridge;
 use clap::Args;
@@ -40,6 +41,13 @@ pub struct VirtualArgs {
     /// Baud rate set on the terminal, bit/s.
     #[arg(long, default_value_t = 1_000_000)]
     baud: u32,
+    /// Fraction of every servo's replies the line spoils, in [0, 1]: half get stray bytes
+    /// before the packet, half a broken CRC.
+    #[arg(long, default_value_t = 0.0, value_name = "FRACTION")]
+    spoiled_fraction: f64,
+    /// Seed of the line's draws (which replies it spoils).
+    #[arg(long, default_value_t = 1)]
+    noise_seed: u64,
 }
 
 fn usage(message: String) -> anyhow::Error {
@@ -113,7 +121,14 @@ pub fn run(args: VirtualArgs) -> anyhow::Result<()> {
     if let Some(link) = &args.link {
         check_link(link)?;
     }
-    let (bus, what) = build_bus(&args)?;
+    let (mut bus, what) = build_bus(&args)?;
+    let noise = LineNoise { spoiled_fraction: args.spoiled_fraction, seed: args.noise_seed };
+    bus.set_line_noise(noise).map_err(|error| usage(format!("--spoiled-fraction: {error}")))?;
+    let what = if noise.spoiled_fraction > 0.0 {
+        format!("{what}, {} % of replies spoiled (noise seed {})", 100.0 * noise.spoiled_fraction, noise.seed)
+    } else {
+        what
+    };
     let stop = StopRequest::install()?;
     let options = PtyOptions { baud_rate: args.baud, clock: ServeClock::RealTime, ..PtyOptions::default() };
     let (server, host_end) = PtyServer::spawn(bus, &options)?;
