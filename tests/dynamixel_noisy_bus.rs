@@ -52,6 +52,19 @@ fn corrupt_by_id(tally: &ReplyTally) -> BTreeMap<u8, u64> {
 }
 
 #[test]
+fn five_percent_corrupt_replies_start_under_every_seed() {
+    // About 180 start-up exchanges: with one retry each, one in three starts would be refused.
+    for seed in 1..=10 {
+        let (server, host) = serve(noisy_bus(0.05, seed));
+        let started =
+            DynamixelRobot::start(host, &RobotConfig::default(), &controller(false), StartMode::Live);
+        let robot = started.unwrap_or_else(|error| panic!("seed {seed}: {error}"));
+        assert_eq!(torque_on_ids(&server).len(), 10, "seed {seed}");
+        drop(robot);
+    }
+}
+
+#[test]
 fn five_percent_corrupt_replies_start_and_run_to_completion() {
     let mut controller = controller(false);
     let (server, host) = serve(noisy_bus(0.05, 1));
@@ -160,6 +173,28 @@ fn a_servo_whose_every_reply_is_spoiled_is_corrupt_and_a_silent_one_is_no_reply(
         )
     );
     assert_eq!(torque_on_ids(&server), Vec::<u8>::new());
+}
+
+#[test]
+fn a_corrupt_reply_to_the_hardware_error_status_read_is_not_a_hardware_error() {
+    // One attempt per exchange, so that a servo whose ping got through and whose read of
+    // Hardware Error Status came back corrupt fails its check on that read.
+    let config = RobotConfig { read_retries: 0, max_missed_reads: 1, ..RobotConfig::default() };
+    let (server, host) = serve(noisy_bus(0.3, 9));
+    let error =
+        DynamixelRobot::start(host, &config, &controller(false), StartMode::Live).expect_err("refused");
+    let DynamixelError::Refused(refusal) = &error else { panic!("{error:?}") };
+    let status_read = [address::HARDWARE_ERROR_STATUS as u8, 0, 1, 0];
+    let spoiled_status_reads: Vec<u8> = server.with_bus(|bus| {
+        bus.spoiled_replies()
+            .filter(|reply| reply.instruction == instruction::READ && reply.params == status_read)
+            .map(|reply| reply.id)
+            .collect()
+    });
+    assert!(!spoiled_status_reads.is_empty(), "the noise must hit a read of the register");
+    assert!(spoiled_status_reads.iter().all(|id| refusal.corrupt.ids().contains(id)), "{error}");
+    assert!(refusal.hardware_error.is_empty(), "{error}");
+    assert!(!error.to_string().contains("hardware error"), "{error}");
 }
 
 /// Every instruction the host sent, in order.
