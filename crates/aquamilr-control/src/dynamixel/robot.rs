@@ -176,7 +176,8 @@ impl DynamixelRobot {
     }
 
     /// Start-up: returns a ready robot, or an error naming exactly which IDs did not answer,
-    /// answered corrupt, are of the wrong model or faulted, with nothing written to the bus.
+    /// answered corrupt, are of the wrong model or faulted (step 1: nothing written to the bus),
+    /// how noisy the bus was (step 3: torque never on), or which step failed on which servo.
     ///
     /// Every exchange is retried on a missing or corrupt reply under [`RetryPolicy::patient`],
     /// the attempts the loop would give a servo before faulting on it; only then is it a failure.
