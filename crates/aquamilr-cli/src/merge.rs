@@ -2,7 +2,7 @@
 
 use std::path::PathBuf;
 
-use aquamilr_io::sweep_files::{merge, write_outputs};
+use aquamilr_io::sweep_files::{SweepCost, merge, recorded_cost, write_outputs};
 use clap::Args;
 
 use crate::UsageError;
@@ -21,7 +21,16 @@ pub struct MergeArgs {
 /// Merges the shards.
 pub fn run(args: MergeArgs) -> anyhow::Result<()> {
     let (plan, records) = merge(&args.shards, &args.out).map_err(|e| UsageError(e.into()))?;
-    write_outputs(&args.out, &plan, &records, 0.0)?;
+    // The merged folder cost what its shards cost together (wall times summed: CPU-side cost,
+    // not the array's elapsed time).
+    let cost =
+        args.shards.iter().map(|dir| recorded_cost(dir)).fold(SweepCost::default(), |sum, shard| SweepCost {
+            trials_run: sum.trials_run + shard.trials_run,
+            wall_time_s: sum.wall_time_s + shard.wall_time_s,
+            simulated_s: sum.simulated_s + shard.simulated_s,
+            jobs: sum.jobs.max(shard.jobs),
+        });
+    write_outputs(&args.out, &plan, &records, &cost)?;
     println!(
         "{}: {} shards, {} trials -> {}",
         plan.definition.name,

@@ -1,10 +1,18 @@
 //! `aquamilr reproduce`: the paper's five experiments, their figures and REPORT.md.
+//!
+//! It runs what is stale: an experiment folder made by this model and complete is reused as it
+//! is; one made by another model (its `definition.json` carries another model fingerprint) is
+//! cleared and run again, and the claims it gave are kept in `previous.json` so REPORT.md can
+//! show what the model change moved. The cost in REPORT.md is what producing the results took,
+//! as each sweep folder records it, never the cost of a run that reused them.
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use aquamilr_io::paper_report::{ExperimentReport, RunCost, report_markdown, write_report};
-use aquamilr_io::sweep_files::load_plan;
+use aquamilr_io::paper_report::{
+    ExperimentReport, PreviousClaims, RunCost, read_previous, report_markdown, write_previous, write_report,
+};
+use aquamilr_io::sweep_files::{clear, is_stale, load_plan, read_journal};
 use aquamilr_sweep::claims::{self, ClaimCheck, Finished};
 use clap::Args;
 
@@ -65,13 +73,39 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<()> {
         .collect::<Result<Vec<_>, _>>()
         .map_err(|e| UsageError(e.into()))?;
     let started = Instant::now();
-    let (mut trials, mut simulated_s) = (0, 0.0);
+    // Stale folders: keep what the previous model gave, then clear them.
+    let mut previous: Option<PreviousClaims> = None;
+    for (name, plan) in EXPERIMENTS.iter().zip(&plans) {
+        let dir = args.out.join(name);
+        if !is_stale(&dir).map_err(|e| UsageError(e.into()))? {
+            continue;
+        }
+        let found = aquamilr_io::read_json(&dir.join(aquamilr_io::sweep_files::DEFINITION))
+            .ok()
+            .and_then(|definition| definition["model_fingerprint"].as_str().map(String::from))
+            .unwrap_or_else(|| "none".into());
+        let old = read_journal(&dir)?;
+        let kept =
+            previous.get_or_insert_with(|| PreviousClaims { model_fingerprint: found, checks: Vec::new() });
+        if old.len() == plan.pairs().len() {
+            kept.checks.extend(check(name, &Finished::new(plan, &old)));
+        }
+        eprintln!("{name}: the results in {} were made by another model: running it again", dir.display());
+        clear(&dir)?;
+    }
+    if let Some(previous) = &previous {
+        write_previous(&args.out, previous)?;
+    }
+    let (mut ran, mut cost) = (0, RunCost { jobs, trials: 0, wall_time_s: 0.0, simulated_s: 0.0 });
     let mut experiments = Vec::new();
     for (name, plan) in EXPERIMENTS.iter().zip(&plans) {
         let dir = args.out.join(name);
         let execution = execute(plan, &dir, jobs)?;
-        trials += execution.ran;
-        simulated_s += execution.simulated_s;
+        ran += execution.ran;
+        cost.trials += execution.cost.trials_run;
+        cost.wall_time_s += execution.cost.wall_time_s;
+        cost.simulated_s += execution.cost.simulated_s;
+        cost.jobs = execution.cost.jobs.max(1);
         let finished = Finished::new(plan, &execution.records);
         experiments.push(ExperimentReport {
             name: name.to_string(),
@@ -82,15 +116,24 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<()> {
             figures: figures(&dir, &args.out)?,
         });
     }
-    let cost = RunCost { jobs, trials, wall_time_s: started.elapsed().as_secs_f64(), simulated_s };
     let notes = std::fs::read_to_string(args.sweeps.join("REPORT_NOTES.md")).unwrap_or_default();
-    write_report(&args.out, &report_markdown(&experiments, &cost, notes.trim()))?;
-    println!(
-        "reproduced {} experiments, {trials} trials in {:.1} s ({:.1} trials/s) -> {}",
-        experiments.len(),
-        cost.wall_time_s,
-        trials as f64 / cost.wall_time_s.max(1e-9),
-        args.out.join("REPORT.md").display()
-    );
+    let previous = read_previous(&args.out);
+    write_report(&args.out, &report_markdown(&experiments, &cost, notes.trim(), previous.as_ref()))?;
+    let wall_s = started.elapsed().as_secs_f64();
+    if ran == 0 {
+        println!(
+            "reproduced {} experiments: all up to date (model {}), no trial run; REPORT.md rewritten -> {}",
+            experiments.len(),
+            aquamilr_sim::MODEL_FINGERPRINT,
+            args.out.join("REPORT.md").display()
+        );
+    } else {
+        println!(
+            "reproduced {} experiments: {ran} trials run in {wall_s:.1} s ({:.1} trials/s) -> {}",
+            experiments.len(),
+            ran as f64 / wall_s.max(1e-9),
+            args.out.join("REPORT.md").display()
+        );
+    }
     Ok(())
 }

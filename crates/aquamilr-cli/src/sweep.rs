@@ -7,7 +7,7 @@ use std::sync::Mutex;
 use std::time::Instant;
 
 use anyhow::Context;
-use aquamilr_io::sweep_files::{Journal, load_plan, write_outputs};
+use aquamilr_io::sweep_files::{Journal, SweepCost, load_plan, recorded_cost, write_outputs};
 use aquamilr_sim::TickRecord;
 use aquamilr_sweep::{Plan, Shard, TrialRecord, TrialSink};
 use clap::Args;
@@ -80,10 +80,10 @@ pub struct Execution {
     pub ran: usize,
     /// Wall time of this execution, s.
     pub wall_time_s: f64,
-    /// Simulated time of the trials run now, s.
-    pub simulated_s: f64,
     /// Every trial of the sweep, sorted.
     pub records: Vec<TrialRecord>,
+    /// What producing all of them cost, over every execution that ran some.
+    pub cost: SweepCost,
 }
 
 struct JournalSink<'a> {
@@ -106,6 +106,7 @@ impl TrialSink for JournalSink<'_> {
 pub fn execute(plan: &Plan, out: &Path, jobs: usize) -> anyhow::Result<Execution> {
     let started = Instant::now();
     let (journal, done) = Journal::open(out, plan).map_err(|e| UsageError(e.into()))?;
+    let before = if done.is_empty() { SweepCost::default() } else { recorded_cost(out) };
     let total = plan.pairs().len();
     let outcomes: Vec<String> = done.iter().map(|r| r.outcome.clone()).collect();
     let progress = Progress::new(&plan.definition.name, total, &outcomes);
@@ -116,9 +117,19 @@ pub fn execute(plan: &Plan, out: &Path, jobs: usize) -> anyhow::Result<Execution
     progress.finish();
     let new = sink.new.into_inner().expect("records lock");
     let ran = new.len();
-    let simulated_s = new.iter().map(|r| r.duration_s).sum();
+    let simulated_s: f64 = new.iter().map(|r| r.duration_s).sum();
     let records = aquamilr_sweep::record::sorted(done.into_iter().chain(new).collect());
     let wall_time_s = started.elapsed().as_secs_f64();
-    write_outputs(out, plan, &records, wall_time_s).with_context(|| format!("writing {}", out.display()))?;
-    Ok(Execution { total, ran, wall_time_s, simulated_s, records })
+    let cost = if ran == 0 {
+        before
+    } else {
+        SweepCost {
+            trials_run: before.trials_run + ran,
+            wall_time_s: before.wall_time_s + wall_time_s,
+            simulated_s: before.simulated_s + simulated_s,
+            jobs,
+        }
+    };
+    write_outputs(out, plan, &records, &cost).with_context(|| format!("writing {}", out.display()))?;
+    Ok(Execution { total, ran, wall_time_s, records, cost })
 }

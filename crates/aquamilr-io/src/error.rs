@@ -23,6 +23,18 @@ pub enum IoError {
         /// The OS error.
         reason: std::io::Error,
     },
+    /// A sweep folder whose trials another model made (the physics code or a default changed).
+    #[error(
+        "{path} holds trials made by model {found}, but this aquamilr's model is {current} (the physics code or a default changed): its results are stale and are never mixed with new ones; use another --out or delete the folder"
+    )]
+    StaleModel {
+        /// The folder.
+        path: PathBuf,
+        /// The fingerprint in its definition.json (`none` for a folder from before fingerprints).
+        found: String,
+        /// This build's [`aquamilr_sim::MODEL_FINGERPRINT`].
+        current: String,
+    },
     /// A file is not valid JSON.
     #[error("{path} is not valid JSON: {reason}")]
     Json {

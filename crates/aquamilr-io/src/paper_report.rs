@@ -22,7 +22,8 @@ pub struct ExperimentReport {
     pub figures: Vec<String>,
 }
 
-/// The run's cost.
+/// What producing the results cost: the trials run by every execution that ran some (recorded
+/// in each sweep folder's `sweep.json`), not only by the last one.
 pub struct RunCost {
     /// Worker threads.
     pub jobs: usize,
@@ -34,20 +35,52 @@ pub struct RunCost {
     pub simulated_s: f64,
 }
 
+/// The claims as a previous model gave them, kept when its results went stale
+/// (`previous.json` beside the report), to show what the model change moved.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct PreviousClaims {
+    /// That model's fingerprint.
+    pub model_fingerprint: String,
+    /// Its claims, in report order.
+    pub checks: Vec<ClaimCheck>,
+}
+
+/// The file that keeps [`PreviousClaims`].
+pub const PREVIOUS: &str = "previous.json";
+
+/// The previous model's claims kept in `dir`, if any.
+pub fn read_previous(dir: &Path) -> Option<PreviousClaims> {
+    let text = std::fs::read_to_string(dir.join(PREVIOUS)).ok()?;
+    serde_json::from_str(&text).ok()
+}
+
+/// Keeps `previous` in `dir`.
+pub fn write_previous(dir: &Path, previous: &PreviousClaims) -> Result<(), crate::IoError> {
+    let text = serde_json::to_string_pretty(previous).expect("serializes") + "\n";
+    crate::write_atomically(&dir.join(PREVIOUS), text.as_bytes())
+}
+
 fn escape(text: &str) -> String {
     text.replace('|', "\\|")
 }
 
-/// The markdown text of the report.
-pub fn report_markdown(experiments: &[ExperimentReport], cost: &RunCost, notes: &str) -> String {
+/// The markdown text of the report; `previous`, if given, adds a table of every claim under
+/// the previous model and this one.
+pub fn report_markdown(
+    experiments: &[ExperimentReport],
+    cost: &RunCost,
+    notes: &str,
+    previous: Option<&PreviousClaims>,
+) -> String {
     let mut out = String::new();
     let count = |v: Verdict| experiments.iter().flat_map(|e| &e.checks).filter(|c| c.verdict == v).count();
     let _ = writeln!(out, "# AquaMILR in simulation: the paper's claims, checked\n");
     let _ = writeln!(
         out,
-        "Written by `aquamilr reproduce` (aquamilr {}). Every number below comes from the sweep folders beside this file \
+        "Written by `aquamilr reproduce` (aquamilr {}, model fingerprint `{}`). Every number below comes from the sweep folders beside this file \
          (`<experiment>/summary.csv`, `trials.csv`, `survival.csv`); the figures are redrawn from them by `aquamilr plot`.\n",
-        env!("CARGO_PKG_VERSION")
+        env!("CARGO_PKG_VERSION"),
+        aquamilr_sim::MODEL_FINGERPRINT
     );
     let _ = writeln!(
         out,
@@ -67,6 +100,35 @@ pub fn report_markdown(experiments: &[ExperimentReport], cost: &RunCost, notes: 
     );
     if !notes.is_empty() {
         let _ = writeln!(out, "{notes}\n");
+    }
+    if let Some(previous) = previous {
+        let _ = writeln!(
+            out,
+            "## Every claim, under the previous model (`{}`) and this one\n",
+            previous.model_fingerprint
+        );
+        let _ = writeln!(
+            out,
+            "| experiment | the paper says | previous model | verdict | this model | verdict |\n| --- | --- | --- | --- | --- | --- |"
+        );
+        for check in experiments.iter().flat_map(|e| &e.checks) {
+            let before =
+                previous.checks.iter().find(|c| c.experiment == check.experiment && c.paper == check.paper);
+            let (before_text, before_verdict) = before
+                .map(|c| (escape(&c.simulator), c.verdict.word()))
+                .unwrap_or(("(not checked)".into(), "-"));
+            let _ = writeln!(
+                out,
+                "| {} | {} | {} | {} | {} | **{}** |",
+                check.experiment,
+                escape(&check.paper),
+                before_text,
+                before_verdict,
+                escape(&check.simulator),
+                check.verdict.word()
+            );
+        }
+        let _ = writeln!(out);
     }
     for experiment in experiments {
         let _ = writeln!(out, "## {}\n", experiment.name);

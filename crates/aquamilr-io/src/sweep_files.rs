@@ -52,9 +52,11 @@ fn serde_path_to_json(document: Value) -> Result<SweepDefinition, String> {
     })
 }
 
-/// What identifies a sweep: the definition, every resolved configuration, the version.
+/// What identifies a sweep: the definition, every resolved configuration, the version and the
+/// model fingerprint.
 pub fn fingerprint(plan: &Plan) -> Value {
     serde_json::json!({
+        "model_fingerprint": aquamilr_sim::MODEL_FINGERPRINT,
         "definition": plan.definition,
         "base_scenario": plan.base,
         "varied_keys": plan.varied_keys,
@@ -62,6 +64,55 @@ pub fn fingerprint(plan: &Plan) -> Value {
         "aquamilr_version": env!("CARGO_PKG_VERSION"),
         "shard": plan.shard,
     })
+}
+
+/// Refuses the folder `dir` whose stored definition was made by another model.
+fn check_model(dir: &Path, stored: &Value) -> Result<(), IoError> {
+    let found = stored["model_fingerprint"].as_str().unwrap_or("none");
+    if found == aquamilr_sim::MODEL_FINGERPRINT {
+        Ok(())
+    } else {
+        Err(IoError::StaleModel {
+            path: dir.to_path_buf(),
+            found: found.to_string(),
+            current: aquamilr_sim::MODEL_FINGERPRINT.to_string(),
+        })
+    }
+}
+
+/// Whether the sweep folder `dir` holds trials of another model (false for a folder that is
+/// not a sweep folder yet).
+pub fn is_stale(dir: &Path) -> Result<bool, IoError> {
+    let path = dir.join(DEFINITION);
+    if !path.exists() {
+        return Ok(false);
+    }
+    Ok(matches!(check_model(dir, &read_json(&path)?), Err(IoError::StaleModel { .. })))
+}
+
+/// The files a sweep folder holds (the definition, the journal, the outputs, the trajectories and
+/// the figures): what [`clear`] removes.
+fn sweep_file(path: &Path) -> bool {
+    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    [DEFINITION, JOURNAL, "trials.csv", "summary.csv", "survival.csv", "sweep.json"].contains(&name.as_str())
+        || path.extension().is_some_and(|e| e == "svg" || e == "png")
+}
+
+/// Removes a sweep folder's files (and its trajectories), leaving anything else in it: the
+/// way to rerun a stale sweep in place.
+pub fn clear(dir: &Path) -> Result<(), IoError> {
+    let write_error = |reason| IoError::Write { path: dir.to_path_buf(), reason };
+    let trajectories = dir.join("trajectories");
+    if trajectories.exists() {
+        std::fs::remove_dir_all(&trajectories).map_err(write_error)?;
+    }
+    for entry in std::fs::read_dir(dir).map_err(write_error)?.flatten() {
+        let path = entry.path();
+        if path.is_file() && sweep_file(&path) {
+            std::fs::remove_file(&path).map_err(write_error)?;
+        }
+    }
+    Ok(())
 }
 
 /// The plan a sweep folder was made by, rebuilt from its `definition.json`.
@@ -74,6 +125,7 @@ pub fn folder_plan(dir: &Path) -> Result<Plan, IoError> {
         });
     }
     let stored = read_json(&path)?;
+    check_model(dir, &stored)?;
     let invalid = |message: String| IoError::Sweep { path: path.clone(), message };
     let definition: SweepDefinition =
         serde_path_to_json(stored["definition"].clone()).map_err(|e| invalid(format!("definition: {e}")))?;
@@ -233,6 +285,7 @@ impl Journal {
         let definition_path = dir.join(DEFINITION);
         if definition_path.exists() {
             let found = read_json(&definition_path)?;
+            check_model(dir, &found)?;
             if found != wanted {
                 return Err(IoError::Sweep {
                     path: dir.to_path_buf(),
@@ -435,12 +488,34 @@ pub fn survival_csv(plan: &Plan, records: &[TrialRecord]) -> Vec<u8> {
     csv_bytes(header, rows)
 }
 
-/// Writes the sorted outputs of a complete sweep into `dir`, each atomically.
+/// What producing a sweep folder's trials cost, summed over every execution that ran some.
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct SweepCost {
+    /// Trials run.
+    pub trials_run: usize,
+    /// Wall time of the executions that ran them, s.
+    pub wall_time_s: f64,
+    /// Simulated time of those trials, s.
+    pub simulated_s: f64,
+    /// Worker threads of the last execution that ran trials.
+    pub jobs: usize,
+}
+
+/// The cost recorded in the sweep folder `dir` (zero if it has none).
+pub fn recorded_cost(dir: &Path) -> SweepCost {
+    read_json(&dir.join("sweep.json"))
+        .ok()
+        .and_then(|sweep| serde_json::from_value(sweep["cost"].clone()).ok())
+        .unwrap_or_default()
+}
+
+/// Writes the sorted outputs of a complete sweep into `dir`, each atomically; `cost` is what
+/// producing its trials took (see [`SweepCost`]).
 pub fn write_outputs(
     dir: &Path,
     plan: &Plan,
     records: &[TrialRecord],
-    wall_time_s: f64,
+    cost: &SweepCost,
 ) -> Result<(), IoError> {
     write_atomically(&dir.join("trials.csv"), &trials_csv(plan, records))?;
     write_atomically(&dir.join("summary.csv"), &summary_csv(plan, records))?;
@@ -450,7 +525,7 @@ pub fn write_outputs(
     sweep["trials_in_folder"] = records.len().into();
     sweep["trials"] = plan.definition.trials.into();
     sweep["seed"] = plan.definition.seed.into();
-    sweep["wall_time_s"] = wall_time_s.into();
+    sweep["cost"] = serde_json::to_value(cost).expect("serializes");
     let text = serde_json::to_string_pretty(&sweep).expect("serializes") + "\n";
     write_atomically(&dir.join("sweep.json"), text.as_bytes())
 }

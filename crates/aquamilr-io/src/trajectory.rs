@@ -4,7 +4,7 @@ use aquamilr_control::JOINT_COUNT;
 use aquamilr_sim::TickRecord;
 
 /// Per-joint columns, in order; each is suffixed with the joint number 1..=5.
-pub const JOINT_COLUMNS: [&str; 11] = [
+pub const JOINT_COLUMNS: [&str; 15] = [
     "alpha_suggested_deg",
     "alpha_deg",
     "torque_left_nm",
@@ -16,6 +16,10 @@ pub const JOINT_COLUMNS: [&str; 11] = [
     "cable_right_mm",
     "load_left",
     "load_right",
+    "tension_left_n",
+    "tension_right_n",
+    "pwm_left",
+    "pwm_right",
 ];
 
 /// The header: `t_s, head_x_m, head_y_m, heading_rad`, the joint columns of joints 1..=5,
@@ -45,6 +49,10 @@ pub fn row(tick: &TickRecord) -> Vec<f64> {
             tick.cable_m[j].right * 1e3,
             tick.load[j].left,
             tick.load[j].right,
+            tick.tension_n[j].left,
+            tick.tension_n[j].right,
+            tick.present_pwm[j].left,
+            tick.present_pwm[j].right,
         ]);
     }
     values.push(tick.contact_force_n);

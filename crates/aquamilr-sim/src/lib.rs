@@ -33,6 +33,11 @@ pub mod servo;
 pub mod trial;
 pub mod world;
 
+/// A hash of the physics and controller code, the vendored rapier's patch and the versions of
+/// rapier and parry (see `build.rs`): it changes whenever the model or a default does, so that
+/// results made by another model are recognised as stale.
+pub const MODEL_FINGERPRINT: &str = env!("AQUAMILR_MODEL_FINGERPRINT");
+
 pub use body::Pose2;
 pub use error::SimError;
 pub use model::Model;

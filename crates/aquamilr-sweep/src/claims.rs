@@ -1,13 +1,15 @@
 //! The paper's claims, each checked against a finished sweep: the simulator's numbers beside
 //! the paper's, and a verdict with its reason.
 
+use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
 use crate::definition::Plan;
 use crate::record::{Summary, TrialRecord, summaries};
 
 /// How well the simulator agrees with one claim.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum Verdict {
     /// The simulator shows what the paper reports.
     Reproduced,
@@ -29,7 +31,7 @@ impl Verdict {
 }
 
 /// One claim checked.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ClaimCheck {
     /// The experiment (sweep name).
     pub experiment: String,
