@@ -315,7 +315,10 @@ fn write_trajectory(path: &Path, configuration: &FixtureConfiguration, fixture: 
             row.extend(columns);
         }
         row.push(0.0);
-        rows.push(row.iter().map(|v| v.to_string()).collect());
+        let mut cells: Vec<String> = row.iter().map(|v| v.to_string()).collect();
+        // The columns after contact_force_n (segment poses, hold flags, post forces) stay empty.
+        cells.resize(header.len(), String::new());
+        rows.push(cells);
     }
     write_csv(path, &header, &rows);
 }

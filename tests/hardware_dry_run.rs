@@ -74,10 +74,13 @@ fn a_dry_run_never_enables_torque_and_logs_every_tick() {
     for (k, row) in rows.iter().enumerate() {
         assert_eq!(row.len(), header.len());
         assert_eq!(row[column("t_s")].parse::<f64>().unwrap(), k as f64 / 20.0);
-        for unmeasured in ["head_x_m", "head_y_m", "heading_rad", "contact_force_n"] {
+        for unmeasured in
+            ["head_x_m", "head_y_m", "heading_rad", "contact_force_n", "seg3_x_m", "post_forces"]
+        {
             assert_eq!(row[column(unmeasured)], "", "{unmeasured} is not measured on the robot");
         }
         assert_eq!(row[column("g_3")], "1");
+        assert_eq!(row[column("g_held_3")], "0", "fixed G is never held");
         // ID 1 at 1920 ticks: 128 ticks paid out from the 2048 of straight, 0.93 mm longer.
         let cable: f64 = row[column("cable_left_mm_1")].parse().unwrap();
         assert!((cable - (48.76 + 128.0 * 0.007_301_75)).abs() < 1e-3, "{cable}");

@@ -46,6 +46,9 @@ pub struct Tick {
     pub alpha_suggested_rad: [f64; JOINT_COUNT],
     /// G applied to joints 1..=5.
     pub g: [f64; JOINT_COUNT],
+    /// Whether each joint's G is held raised by the feedback controller this tick (eq. 4's
+    /// hold; always false with fixed G).
+    pub g_held: [bool; JOINT_COUNT],
     /// Goal cable lengths after the range clamp, m.
     pub goals_m: CableGoals,
 }
@@ -139,12 +142,15 @@ impl Controller {
     /// Decides the tick at time `t_s` from the servos' `reading`.
     pub fn tick(&mut self, t_s: f64, reading: &RobotReading) -> Tick {
         let alpha_suggested_rad = self.config.gait.suggested_angles_rad(t_s);
-        let g = match &mut self.feedback {
-            Some(feedback) => feedback.update(std::array::from_fn(|joint| {
-                let pair = &reading[joint];
-                pair.left.load_fraction.abs().max(pair.right.load_fraction.abs())
-            })),
-            None => self.config.g,
+        let (g, g_held) = match &mut self.feedback {
+            Some(feedback) => {
+                let g = feedback.update(std::array::from_fn(|joint| {
+                    let pair = &reading[joint];
+                    pair.left.load_fraction.abs().max(pair.right.load_fraction.abs())
+                }));
+                (g, feedback.held())
+            }
+            None => (self.config.g, [false; JOINT_COUNT]),
         };
         let amplitude = self.config.gait.amplitude_rad;
         let goals_m = std::array::from_fn(|joint| {
@@ -154,7 +160,7 @@ impl Controller {
                 lengths.get(side).clamp(shortest, longest)
             })
         });
-        Tick { t_s, alpha_suggested_rad, g, goals_m }
+        Tick { t_s, alpha_suggested_rad, g, g_held, goals_m }
     }
 
     /// One control tick on a robot: read the servos, decide, command. Returns the decision.
@@ -217,6 +223,7 @@ mod tests {
         let tick = c.tick(0.0, &reading);
         assert!((tick.g[3] - 1.4).abs() < 1e-12);
         assert_eq!(tick.g[0], 1.0);
+        assert_eq!(tick.g_held, [false, false, false, true, false], "the raise starts a hold");
     }
 
     #[test]

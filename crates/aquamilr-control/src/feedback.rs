@@ -31,17 +31,24 @@ pub struct TorqueFeedback {
     base_g: [f64; JOINT_COUNT],
     g: [f64; JOINT_COUNT],
     hold_remaining: [u32; JOINT_COUNT],
+    held: [bool; JOINT_COUNT],
 }
 
 impl TorqueFeedback {
     /// A controller at rest: every joint at its base G, no hold running.
     pub fn new(params: FeedbackParams, base_g: [f64; JOINT_COUNT]) -> Self {
-        Self { params, base_g, g: base_g, hold_remaining: [0; JOINT_COUNT] }
+        Self { params, base_g, g: base_g, hold_remaining: [0; JOINT_COUNT], held: [false; JOINT_COUNT] }
     }
 
     /// The G each joint currently has.
     pub fn g(&self) -> [f64; JOINT_COUNT] {
         self.g
+    }
+
+    /// Whether each joint's G of the last [`Self::update`] was under a hold: raised and held,
+    /// not re-evaluated (the raising tick and the `hold_ticks - 1` after it).
+    pub fn held(&self) -> [bool; JOINT_COUNT] {
+        self.held
     }
 
     /// Advances one control tick with each joint's load (the larger |load| of its two servos,
@@ -50,11 +57,13 @@ impl TorqueFeedback {
         for joint in 0..JOINT_COUNT {
             if self.hold_remaining[joint] > 0 {
                 self.hold_remaining[joint] -= 1;
+                self.held[joint] = true;
                 continue;
             }
             let load = load_fraction[joint].abs();
             let reached = self.params.thresholds.iter().filter(|&&threshold| load >= threshold).count();
             self.g[joint] = self.base_g[joint] + self.params.step * reached as f64;
+            self.held[joint] = reached > 0 && self.params.hold_ticks > 0;
             if reached > 0 {
                 self.hold_remaining[joint] = self.params.hold_ticks.saturating_sub(1);
             }
@@ -105,6 +114,26 @@ mod tests {
         }
         // Tick 10 (0.5 s at 20 Hz): re-evaluated, back to the base.
         assert_eq!(c.update(loads(0, 0.0))[0], 1.0);
+    }
+
+    #[test]
+    fn the_hold_is_reported_on_exactly_the_held_ticks() {
+        let mut c = controller();
+        c.update(loads(3, 0.1));
+        assert_eq!(c.held(), [false; JOINT_COUNT], "below every threshold nothing is held");
+        // The raising tick and the nine after it are held; the tick that re-evaluates is not
+        // (its load is below every threshold, so G is back at the base).
+        for tick in 0..10 {
+            c.update(loads(3, if tick == 0 { 0.6 } else { 0.0 }));
+            assert_eq!(c.held(), [false, false, false, true, false], "tick {tick}");
+        }
+        c.update(loads(3, 0.0));
+        assert_eq!(c.held(), [false; JOINT_COUNT]);
+        // Without a hold (hold_ticks = 0) a raise is never reported as held.
+        let params = FeedbackParams { hold_ticks: 0, ..FeedbackParams::default() };
+        let mut unheld = TorqueFeedback::new(params, [1.0; JOINT_COUNT]);
+        assert!((unheld.update(loads(0, 0.9))[0] - 1.6).abs() < 1e-12);
+        assert_eq!(unheld.held(), [false; JOINT_COUNT]);
     }
 
     #[test]

@@ -22,8 +22,10 @@
 //! ```
 
 pub mod body;
+pub mod contacts;
 pub mod error;
 pub mod fluid;
+pub mod hull;
 pub mod lattice;
 pub mod model;
 pub mod record;
@@ -34,7 +36,9 @@ pub mod trial;
 pub mod world;
 
 pub use body::Pose2;
+pub use contacts::PostForce;
 pub use error::SimError;
+pub use hull::{SegmentHull, segment_hull};
 pub use model::Model;
 pub use record::{Outcome, TickRecord, TickSink, TrialResult};
 pub use scenario::Scenario;

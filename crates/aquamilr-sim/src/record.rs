@@ -4,6 +4,7 @@ use aquamilr_control::{CablePair, JOINT_COUNT};
 use serde::Serialize;
 
 use crate::body::Pose2;
+use crate::contacts::PostForce;
 use crate::scenario::SEGMENT_COUNT;
 
 /// How a trial ended.
@@ -51,6 +52,8 @@ pub struct TickRecord {
     pub alpha_rad: [f64; JOINT_COUNT],
     /// G of joints 1..=5.
     pub g: [f64; JOINT_COUNT],
+    /// Whether the feedback controller holds each joint's G raised this tick (eq. 4's hold).
+    pub g_held: [bool; JOINT_COUNT],
     /// Commanded cable lengths, m.
     pub goal_m: [CablePair<f64>; JOINT_COUNT],
     /// Actual cable lengths (pulley position), m.
@@ -61,6 +64,9 @@ pub struct TickRecord {
     pub load: [CablePair<f64>; JOINT_COUNT],
     /// Sum of all post contact forces, mean over the last control period, N.
     pub contact_force_n: f64,
+    /// The posts pressed and each one's contact force, mean over the last control period,
+    /// sorted by post (their sum is `contact_force_n`).
+    pub post_forces: Vec<PostForce>,
 }
 
 /// Where tick records go. The simulator never formats output; sinks do.

@@ -12,6 +12,7 @@ use rand::RngExt;
 
 use crate::body::{Pose2, centred_poses};
 use crate::error::SimError;
+use crate::hull::segment_hull;
 use crate::model::Model;
 use crate::record::{Outcome, TickRecord, TickSink, TrialResult};
 use crate::scenario::{LoadSignal, SEGMENT_COUNT};
@@ -29,13 +30,12 @@ pub struct Start {
 
 /// Whether the hull at `poses` keeps `clearance_m` from every post.
 pub fn clear_of_posts(model: &Model, poses: &[Pose2; SEGMENT_COUNT], clearance_m: f64) -> bool {
-    let radius = model.scenario.body.width_m / 2.0;
     let post = Ball::new(model.post_radius_m());
-    poses.iter().zip(&model.segments).all(|(pose, segment)| {
-        let half = (segment.length_m / 2.0 - radius).max(0.0);
-        let hull = Capsule::new_x(half, radius);
+    poses.iter().enumerate().all(|(k, pose)| {
+        let shape = segment_hull(model, k);
+        let hull = Capsule::new_x(shape.half_length_m, shape.radius_m);
         let at = Pose::new(Vector::new(pose.x_m, pose.y_m), pose.heading_rad);
-        let reach = segment.length_m / 2.0 + radius + model.post_radius_m() + clearance_m;
+        let reach = shape.reach_m() + model.post_radius_m() + clearance_m;
         model.posts_m.iter().all(|centre| {
             if (centre[0] - pose.x_m).hypot(centre[1] - pose.y_m) > reach {
                 return true;
@@ -185,10 +185,12 @@ fn tick_record(
         alpha_suggested_rad: tick.alpha_suggested_rad,
         alpha_rad: joints.angle_rad,
         g: tick.g,
+        g_held: tick.g_held,
         goal_m: tick.goals_m,
         cable_m: std::array::from_fn(|j| cables[j].map(|c| c.length_m)),
         shaft_torque_nm: std::array::from_fn(|j| cables[j].map(|c| c.shaft_torque_nm(&model.servo))),
         load: std::array::from_fn(|j| reading[j].map(|r| r.load_fraction)),
         contact_force_n: world.take_mean_contact_force_n(),
+        post_forces: world.take_post_forces(),
     }
 }

@@ -27,6 +27,8 @@ use aquamilr_control::{CableGoals, CablePair, JOINT_COUNT, Side};
 use rapier2d_f64::prelude::*;
 
 use crate::body::Pose2;
+use crate::contacts::{PostContacts, PostForce};
+use crate::hull::segment_hull;
 use crate::model::Model;
 use crate::scenario::SEGMENT_COUNT;
 use crate::servo::{CableLaw, CableState, JointMotor};
@@ -50,6 +52,7 @@ pub struct World {
     segment_velocity: [([f64; 2], f64); SEGMENT_COUNT],
     contact_impulse_n_s: f64,
     contact_time_s: f64,
+    post_contacts: PostContacts,
     time_s: f64,
 }
 
@@ -81,7 +84,6 @@ impl World {
         parameters.warmstart_joints = true;
 
         let lattice = &scenario.lattice;
-        let radius = scenario.body.width_m / 2.0;
         let segments: [RigidBodyHandle; SEGMENT_COUNT] = std::array::from_fn(|k| {
             let segment = &model.segments[k];
             let added_mass = segment.fluid.lateral_added_mass_kg;
@@ -93,16 +95,18 @@ impl World {
                     segment.inertia_kg_m2 + segment.fluid.added_inertia_kg_m2(),
                 ))
                 .can_sleep(false);
-            let collider = ColliderBuilder::capsule_x((segment.length_m / 2.0 - radius).max(0.0), radius)
+            let hull = segment_hull(model, k);
+            let collider = ColliderBuilder::capsule_x(hull.half_length_m, hull.radius_m)
                 .density(0.0)
                 .friction(lattice.friction)
                 .restitution(lattice.restitution)
                 .collision_groups(InteractionGroups::new(BODY_GROUP, POST_GROUP, InteractionTestMode::And));
             physics.insert(body, collider).0
         });
-        for centre in &model.posts_m {
+        for (index, centre) in model.posts_m.iter().enumerate() {
             let post = ColliderBuilder::ball(model.post_radius_m())
                 .translation(Vector::new(centre[0], centre[1]))
+                .user_data(index as u128)
                 .friction(lattice.friction)
                 .restitution(lattice.restitution)
                 .collision_groups(InteractionGroups::new(POST_GROUP, BODY_GROUP, InteractionTestMode::And));
@@ -136,6 +140,7 @@ impl World {
             segment_velocity: [([0.0; 2], 0.0); SEGMENT_COUNT],
             contact_impulse_n_s: 0.0,
             contact_time_s: 0.0,
+            post_contacts: PostContacts::new(model.posts_m.len()),
             time_s: 0.0,
         }
     }
@@ -201,6 +206,11 @@ impl World {
         self.contact_impulse_n_s = 0.0;
         self.contact_time_s = 0.0;
         mean
+    }
+
+    /// Mean contact force on each post pressed since the last call, sorted by post, N.
+    pub fn take_post_forces(&mut self) -> Vec<PostForce> {
+        self.post_contacts.take_mean()
     }
 
     /// Applies an external torque about joint `joint` (1..=5): `+torque` on the segment behind
@@ -325,13 +335,7 @@ impl World {
             self.axial_accel_m_s2[k] =
                 ((after[0] - before[0]) * axis[0] + (after[1] - before[1]) * axis[1]) / dt;
         }
-        let impulse: f64 = self
-            .physics
-            .narrow_phase
-            .contact_pairs()
-            .filter(|pair| pair.has_any_active_contact())
-            .map(|pair| pair.total_impulse().length())
-            .sum();
+        let impulse = self.post_contacts.add_step(&self.physics.narrow_phase, &self.physics.colliders, dt);
         self.contact_impulse_n_s += impulse;
         self.contact_time_s += dt;
     }

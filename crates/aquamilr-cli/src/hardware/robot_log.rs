@@ -1,5 +1,5 @@
 //! The robot's `trajectory.csv`: the simulator's columns, filled wherever the robot measures the
-//! quantity (pose and contact force stay empty), plus the loop's own `overrun_s` and
+//! quantity (poses and contact forces stay empty), plus the loop's own `overrun_s` and
 //! `missed_reads`. Written and flushed tick by tick, so a crash keeps every tick before it.
 
 use std::collections::BTreeMap;
@@ -61,6 +61,7 @@ fn values(log: &TickLog) -> BTreeMap<String, f64> {
         values.insert(format!("alpha_suggested_deg_{number}"), log.alpha_suggested_rad[joint].to_degrees());
         values.insert(format!("alpha_deg_{number}"), log.alpha_rad[joint].to_degrees());
         values.insert(format!("g_{number}"), log.g[joint]);
+        values.insert(format!("g_held_{number}"), if log.g_held[joint] { 1.0 } else { 0.0 });
         for side in Side::BOTH {
             let name = side.name();
             values.insert(format!("torque_{name}_nm_{number}"), *log.shaft_torque_nm[joint].get(side));

@@ -26,6 +26,8 @@ pub struct TickLog {
     pub alpha_rad: [f64; JOINT_COUNT],
     /// G applied to joints 1..=5.
     pub g: [f64; JOINT_COUNT],
+    /// Whether each joint's G is held raised by the feedback controller (eq. 4's hold).
+    pub g_held: [bool; JOINT_COUNT],
     /// Goal cable lengths as sent (after the joint-range and encoder clamps), m.
     pub goal_m: [CablePair<f64>; JOINT_COUNT],
     /// Actual cable lengths from Present Position, m.
@@ -158,6 +160,7 @@ pub fn run<K: Clock, S: LogSink>(
             alpha_suggested_rad: decision.alpha_suggested_rad,
             alpha_rad: cable_m.map(|lengths| joint_angle_rad(&geometry, lengths)),
             g: decision.g,
+            g_held: decision.g_held,
             goal_m: robot.commanded_m(),
             cable_m,
             load,
