@@ -9,6 +9,7 @@ mod run;
 mod slurm;
 mod sweep;
 mod validate;
+mod view;
 
 use std::process::ExitCode;
 
@@ -25,7 +26,7 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Simulate one trial and write trial.json, trajectory.csv and trial.svg.
+    /// Simulate one trial and write trial.json, trajectory.csv, trial.svg and trial.html.
     Run(run::RunArgs),
     /// Run a sweep file: many trials per configuration, in parallel, resumable.
     Sweep(sweep::SweepArgs),
@@ -41,6 +42,8 @@ enum Command {
     Hardware(hardware::HardwareArgs),
     /// Check a controller configuration in simulation before it runs on the servos (PASS/FAIL).
     Validate(validate::ValidateArgs),
+    /// Write the replay pages of a trial folder, a sweep folder (index.html) or a robot log.
+    View(view::ViewArgs),
 }
 
 /// An error the user caused (bad input): exit code 2. Anything else exits with 1.
@@ -66,6 +69,7 @@ fn main() -> ExitCode {
         Command::Reproduce(args) => reproduce::run(args),
         Command::Hardware(args) => hardware::run(args),
         Command::Validate(args) => validate::run(args),
+        Command::View(args) => view::run(args),
     };
     match outcome {
         Ok(()) => ExitCode::SUCCESS,

@@ -3,7 +3,10 @@
 use std::path::PathBuf;
 
 use anyhow::Context;
-use aquamilr_io::{Override, TrialFiles, TrialReport, load_scenario, summary_line, trajectory, trial_svg};
+use aquamilr_io::viewer::{TRIAL_PAGE, replay_html, trial_replay};
+use aquamilr_io::{
+    CsvTable, Override, TrialFiles, TrialReport, load_scenario, summary_line, trajectory, trial_svg,
+};
 use aquamilr_sim::{Model, TickRecord, run_trial};
 use clap::Args;
 
@@ -47,10 +50,17 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
         PathBuf::from("results/runs").join(format!("{}-seed{}", loaded.scenario.name, args.seed))
     });
     let report = TrialReport::new(&model.scenario, &result);
+    let trajectory_csv = trajectory::to_csv(&ticks);
+    // The replay reads the CSV just written, exactly as `aquamilr view` reads it from disk.
+    let table = CsvTable::from_bytes(&out.join("trajectory.csv"), &trajectory_csv)?;
+    let report_value = serde_json::to_value(&report)?;
+    let replay = trial_replay(&report_value, &out.join("trial.json"), &table)
+        .with_context(|| format!("drawing {}", out.join(TRIAL_PAGE).display()))?;
     let files = TrialFiles {
         report_json: report.to_json(),
-        trajectory_csv: trajectory::to_csv(&ticks),
         picture_svg: trial_svg(&model, &ticks, &result, &out.join("trial.svg"))?,
+        replay_html: replay_html(&replay),
+        trajectory_csv,
     };
     files.write(&out).with_context(|| format!("writing the trial to {}", out.display()))?;
     if args.json {

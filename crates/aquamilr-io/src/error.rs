@@ -73,6 +73,14 @@ pub enum IoError {
         /// What is wrong.
         message: String,
     },
+    /// A folder or file `aquamilr view` cannot show (what is missing is in the message).
+    #[error("{path}: {message}")]
+    View {
+        /// The folder or file.
+        path: PathBuf,
+        /// What is wrong or missing.
+        message: String,
+    },
     /// A figure could not be drawn.
     #[error("cannot draw {path}: {message}")]
     Draw {

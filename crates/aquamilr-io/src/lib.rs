@@ -1,5 +1,6 @@
 //! AquaMILR's files: loading a scenario (JSON, `--set` overrides by dotted key, a CSV of post
-//! centres), and writing a trial out (`trial.json`, `trajectory.csv`, `trial.svg`).
+//! centres), and writing a trial out (`trial.json`, `trajectory.csv`, `trial.svg`, and the
+//! self-contained replay `trial.html` of [`viewer`]).
 //!
 //! It holds no physics and runs no trial: `aquamilr-sim` produces typed records, this crate
 //! formats them. Files are written through a temporary name and a rename, so an interrupted
@@ -24,8 +25,10 @@ pub mod sweep_files;
 pub mod trajectory;
 pub mod trial_output;
 pub mod trial_picture;
+pub mod viewer;
 
 pub use error::IoError;
+pub use figures::csv_table::CsvTable;
 pub use scenario_file::{LoadedScenario, Override, load_scenario, read_json, read_posts};
 pub use trial_output::{TrialFiles, TrialReport, summary_line, write_atomically};
 pub use trial_picture::trial_svg;

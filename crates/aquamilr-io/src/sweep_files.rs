@@ -89,6 +89,18 @@ pub fn folder_plan(dir: &Path) -> Result<Plan, IoError> {
     Ok(plan)
 }
 
+/// The plan recorded in a finished sweep folder's `sweep.json`: its definition expanded over
+/// its resolved base scenario, for reading the folder back. Unlike [`folder_plan`] it does not
+/// ask that this aquamilr version would make the same sweep of it.
+pub fn sweep_json_plan(dir: &Path) -> Result<Plan, IoError> {
+    let path = dir.join("sweep.json");
+    let stored = read_json(&path)?;
+    let invalid = |message: String| IoError::Sweep { path: path.clone(), message };
+    let definition: SweepDefinition =
+        serde_path_to_json(stored["definition"].clone()).map_err(|e| invalid(format!("definition: {e}")))?;
+    Plan::new(definition, stored["base_scenario"].clone()).map_err(|e| invalid(e.to_string()))
+}
+
 /// The finished trials journalled in `dir` (complete lines only), sorted.
 pub fn read_journal(dir: &Path) -> Result<Vec<TrialRecord>, IoError> {
     let path = dir.join(JOURNAL);
@@ -329,7 +341,8 @@ fn first_difference(found: &Value, wanted: &Value, at: &str) -> String {
     }
 }
 
-fn varied_columns(plan: &Plan, index: usize) -> Vec<String> {
+/// The cells of configuration `index`'s varied keys in trials.csv and summary.csv.
+pub(crate) fn varied_columns(plan: &Plan, index: usize) -> Vec<String> {
     plan.configurations[index].values.iter().map(|v| v.to_string()).collect()
 }
 

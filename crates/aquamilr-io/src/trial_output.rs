@@ -1,5 +1,5 @@
-//! The files of `aquamilr run`: `trial.json`, `trajectory.csv` and `trial.svg`, written so
-//! that a reader never sees a half-written file.
+//! The files of `aquamilr run`: `trial.json`, `trajectory.csv`, `trial.svg` and `trial.html`,
+//! written so that a reader never sees a half-written file.
 
 use std::path::{Path, PathBuf};
 
@@ -82,16 +82,19 @@ pub struct TrialFiles {
     pub trajectory_csv: Vec<u8>,
     /// `trial.svg`.
     pub picture_svg: String,
+    /// `trial.html`, the replay.
+    pub replay_html: String,
 }
 
 impl TrialFiles {
-    /// Creates `dir` if needed and writes the three files into it, each atomically; returns
+    /// Creates `dir` if needed and writes the four files into it, each atomically; returns
     /// their paths.
     pub fn write(&self, dir: &Path) -> Result<Vec<PathBuf>, IoError> {
         std::fs::create_dir_all(dir).map_err(|reason| IoError::Write { path: dir.to_path_buf(), reason })?;
         let files = [
             ("trajectory.csv", self.trajectory_csv.as_slice()),
             ("trial.svg", self.picture_svg.as_bytes()),
+            ("trial.html", self.replay_html.as_bytes()),
             ("trial.json", self.report_json.as_bytes()),
         ];
         let mut written = Vec::new();

@@ -29,7 +29,12 @@ impl CsvTable {
     pub fn read(path: &Path) -> Result<Self, IoError> {
         let bytes =
             std::fs::read(path).map_err(|reason| IoError::Read { path: path.to_path_buf(), reason })?;
-        let mut reader = csv::ReaderBuilder::new().trim(csv::Trim::All).from_reader(bytes.as_slice());
+        Self::from_bytes(path, &bytes)
+    }
+
+    /// Reads a file's content already in memory; `path` names it in messages.
+    pub fn from_bytes(path: &Path, bytes: &[u8]) -> Result<Self, IoError> {
+        let mut reader = csv::ReaderBuilder::new().trim(csv::Trim::All).from_reader(bytes);
         let headers =
             reader.headers().map_err(|e| malformed(path, e.to_string()))?.iter().map(String::from).collect();
         let rows =
@@ -40,6 +45,11 @@ impl CsvTable {
     /// The number of records.
     pub fn len(&self) -> usize {
         self.rows.len()
+    }
+
+    /// Whether the file has no record.
+    pub fn is_empty(&self) -> bool {
+        self.rows.is_empty()
     }
 
     /// The position of column `name`, or an error naming the file and the column.

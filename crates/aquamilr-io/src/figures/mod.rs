@@ -19,18 +19,18 @@
 //! empty.
 
 mod canvas;
-mod csv_table;
+pub mod csv_table;
 mod g_average_figure;
 mod g_timeline_figure;
 mod joint_g_record;
-mod labels;
+pub(crate) mod labels;
 mod legend;
 mod markers;
 mod palette;
 mod parameter_figure;
 mod rasterize;
 mod survival_figure;
-mod sweep_manifest;
+pub(crate) mod sweep_manifest;
 mod sweep_tables;
 
 use std::path::{Path, PathBuf};
