@@ -138,7 +138,8 @@
   });
   ui.speed.addEventListener("change", () => { state.speed = Number(ui.speed.value); });
   ui.window.addEventListener("change", () => { lanesDirty = true; requestFrame(); });
-  ui.window.value = end - start > 90 ? "60" : "0";
+  // The whole run fits a lane when short; a long one opens on a 20 s window around the cursor.
+  ui.window.value = end - start > 45 ? "20" : "0";
   document.addEventListener("keydown", (event) => {
     if (event.altKey || event.ctrlKey || event.metaKey || event.target.tagName === "SELECT") return;
     const second = Math.max(1, Math.round(1 / tickS));
