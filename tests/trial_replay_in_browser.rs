@@ -172,6 +172,7 @@ fn play_pause_space_and_arrows_move_the_time_as_they_say() {
 
     // Space plays and pauses, whichever control has the focus (here the play button, clicked
     // above: its own space-bar click must not undo the key's).
+    assert_eq!(browser.evaluate("document.activeElement.id"), "play", "the clicked button has the focus");
     browser.press(Key::Space);
     assert!(playing(&mut browser), "space plays");
     assert!(

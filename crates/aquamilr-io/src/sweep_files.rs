@@ -378,13 +378,12 @@ pub fn trials_csv(plan: &Plan, records: &[TrialRecord]) -> Vec<u8> {
     csv_bytes(header, rows)
 }
 
-/// summary.csv: per configuration, n, a count per outcome, success rate with its Wilson 95 %
-/// interval, median and mean +- sd distance, mean speed +- sd.
-pub fn summary_csv(plan: &Plan, records: &[TrialRecord]) -> Vec<u8> {
-    let mut header = plan.varied_keys.clone();
-    header.push("n".into());
-    header.extend(Outcome::ALL.map(|o| o.name().to_string()));
-    header.extend(
+/// The columns of summary.csv after the varied keys: `n`, a count per outcome, then the
+/// statistics.
+pub fn summary_columns() -> Vec<String> {
+    let mut columns = vec!["n".to_string()];
+    columns.extend(Outcome::ALL.map(|o| o.name().to_string()));
+    columns.extend(
         [
             "success_rate",
             "success_low_95",
@@ -397,6 +396,14 @@ pub fn summary_csv(plan: &Plan, records: &[TrialRecord]) -> Vec<u8> {
         ]
         .map(String::from),
     );
+    columns
+}
+
+/// summary.csv: per configuration, n, a count per outcome, success rate with its Wilson 95 %
+/// interval, median and mean +- sd distance, mean speed +- sd.
+pub fn summary_csv(plan: &Plan, records: &[TrialRecord]) -> Vec<u8> {
+    let mut header = plan.varied_keys.clone();
+    header.extend(summary_columns());
     let rows = record::summaries(plan, records)
         .into_iter()
         .map(|s| {

@@ -13,7 +13,7 @@ use crate::error::IoError;
 use crate::figures::csv_table::CsvTable;
 use crate::figures::labels::{setting_text, settings_text};
 use crate::figures::sweep_manifest::Setting;
-use crate::sweep_files::{sweep_json_plan, trajectory_path, varied_columns};
+use crate::sweep_files::{summary_columns, sweep_json_plan, trajectory_path, varied_columns};
 use crate::trial_output::write_atomically;
 
 /// What `aquamilr view` found in a folder.
@@ -228,22 +228,6 @@ fn columns_of(table: &CsvTable, names: &[&str]) -> Result<Vec<usize>, IoError> {
     Ok(names.iter().map(|name| table.column(name).expect("checked above")).collect())
 }
 
-/// The summary.csv columns a configuration's card shows.
-const SUMMARY_COLUMNS: [&str; 12] = [
-    "n",
-    "traversed",
-    "jammed",
-    "motor_failure",
-    "timeout",
-    "success_rate",
-    "success_low_95",
-    "success_high_95",
-    "median_distance_m",
-    "mean_distance_m",
-    "mean_speed_m_s",
-    "sd_speed_m_s",
-];
-
 /// The trials.csv columns of a trial.
 const TRIAL_COLUMNS: [&str; 5] = ["seed", "outcome", "distance_m", "duration_s", "mean_speed_m_s"];
 
@@ -256,7 +240,9 @@ fn sweep_pages(dir: &Path) -> Result<Vec<(PathBuf, String)>, IoError> {
     let summary_keys =
         columns_of(&summary, &plan.varied_keys.iter().map(String::as_str).collect::<Vec<_>>())?;
     let trial_keys = columns_of(&trials, &plan.varied_keys.iter().map(String::as_str).collect::<Vec<_>>())?;
-    let summary_columns = columns_of(&summary, &SUMMARY_COLUMNS)?;
+    let summary_names = summary_columns();
+    let summary_columns =
+        columns_of(&summary, &summary_names.iter().map(String::as_str).collect::<Vec<_>>())?;
     let trial_columns = columns_of(&trials, &TRIAL_COLUMNS)?;
     columns_of(&trials, &["trial"])?;
 
@@ -316,7 +302,7 @@ fn sweep_pages(dir: &Path) -> Result<Vec<(PathBuf, String)>, IoError> {
             index,
             label,
             settings: settings.iter().map(setting_text).collect(),
-            summary: SUMMARY_COLUMNS.iter().copied().zip(numbers).collect(),
+            summary: summary_names.iter().cloned().zip(numbers).collect(),
             trial_zero,
             replay: has_replay.then_some(replay_name),
         });

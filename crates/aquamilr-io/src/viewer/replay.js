@@ -105,7 +105,10 @@
   function toggle() {
     if (state.playing) pause(); else play();
   }
+  // The controls show the new state at once (a test or a person reading them right after a
+  // key sees it); the canvases follow at the next animation frame.
   function requestFrame() {
+    if (count > 0) updateControls();
     if (!state.frameQueued) {
       state.frameQueued = true;
       requestAnimationFrame(frame);
@@ -144,6 +147,7 @@
     if (event.altKey || event.ctrlKey || event.metaKey || event.target.tagName === "SELECT") return;
     const second = Math.max(1, Math.round(1 / tickS));
     if (event.code === "Space" || event.key === " ") {
+      // Prevented here, the key does not also press a focused button (which would undo it).
       event.preventDefault();
       toggle();
     } else if (event.key === "ArrowRight") {
@@ -161,10 +165,6 @@
       pause();
       seek(end);
     }
-  });
-  // A focused button would also "click" on the space key's release: the keydown above did it.
-  document.addEventListener("keyup", (event) => {
-    if (event.code === "Space" && event.target.tagName === "BUTTON") event.preventDefault();
   });
   function applyHash() {
     const params = new URLSearchParams(location.hash.replace(/^#/, "").replace(/;/g, "&"));

@@ -34,7 +34,7 @@ pub struct ConfigurationCard {
     /// Each setting in words.
     pub settings: Vec<String>,
     /// Its summary.csv numbers by column name.
-    pub summary: Vec<(&'static str, f64)>,
+    pub summary: Vec<(String, f64)>,
     /// Its trial 0, if trials.csv has it.
     pub trial_zero: Option<TrialZero>,
     /// The replay page of its trial 0, relative to the index, if it has a trajectory.
