@@ -10,6 +10,7 @@ mod browser_support;
 mod hardware_support;
 
 use std::path::Path;
+use std::sync::Mutex;
 use std::time::Duration;
 
 use browser_support::{Browser, Picture};
@@ -19,6 +20,10 @@ use serde_json::json;
 const WIDTH: u32 = 1400;
 const HEIGHT: u32 = 900;
 
+/// One test at a time: the robot's run is on a real-time bus, and a browser starting beside it
+/// on two shared cores can make it miss its deadlines.
+static ONE_AT_A_TIME: Mutex<()> = Mutex::new(());
+
 fn ok(args: &[&str], dir: &Path) -> String {
     let (code, stdout, stderr) = aquamilr(args, dir);
     assert_eq!(code, 0, "aquamilr {args:?}: {stderr}");
@@ -27,6 +32,7 @@ fn ok(args: &[&str], dir: &Path) -> String {
 
 #[test]
 fn a_sweep_index_lists_every_configuration_and_opens_a_replay_only_when_asked() {
+    let _alone = ONE_AT_A_TIME.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
     let dir = tempfile::tempdir().unwrap();
     std::fs::write(
         dir.path().join("tiny.json"),
@@ -95,6 +101,7 @@ fn a_sweep_index_lists_every_configuration_and_opens_a_replay_only_when_asked() 
 
 #[test]
 fn a_robot_log_shows_the_servos_and_a_head_path_only_when_tracked() {
+    let _alone = ONE_AT_A_TIME.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
     let dir = tempfile::tempdir().unwrap();
     robot_file(dir.path(), "robot.json", "");
     let bus = VirtualBusProcess::start(&["--link", "bus"], dir.path());

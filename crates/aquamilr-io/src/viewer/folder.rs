@@ -233,6 +233,16 @@ const TRIAL_COLUMNS: [&str; 5] = ["seed", "outcome", "distance_m", "duration_s",
 
 /// A sweep folder's index and one replay per configuration with a trajectory (trial 0's).
 fn sweep_pages(dir: &Path) -> Result<Vec<(PathBuf, String)>, IoError> {
+    for table in ["summary.csv", "trials.csv"] {
+        if !dir.join(table).is_file() {
+            return Err(view_error(
+                dir,
+                format!(
+                    "has sweep.json but no {table}: the sweep has not finished (run it again to resume it)"
+                ),
+            ));
+        }
+    }
     let plan = sweep_json_plan(dir)?;
     let sweep: Value = crate::read_json(&dir.join("sweep.json"))?;
     let summary = CsvTable::read(&dir.join("summary.csv"))?;

@@ -10,9 +10,7 @@ use serde_json::Value;
 
 use crate::error::IoError;
 use crate::figures::csv_table::CsvTable;
-use crate::trajectory::{
-    JOINT_COLUMNS, POST_FORCES_COLUMN, SEGMENT_COLUMNS, parse_post_forces, segment_column,
-};
+use crate::trajectory::{POST_FORCES_COLUMN, SEGMENT_COLUMNS, parse_post_forces, segment_column};
 
 /// Decimals kept of each quantity.
 const TIME_DECIMALS: i32 = 3;
@@ -176,6 +174,18 @@ fn rounded(value: f64, decimals: i32) -> Option<f64> {
     Some(if value == 0.0 { 0.0 } else { value })
 }
 
+/// The per-joint columns of trajectory.csv the joint panel draws (suffixed `_1` ..= `_5`).
+const DRAWN_JOINT_COLUMNS: [&str; 8] = [
+    "alpha_suggested_deg",
+    "alpha_deg",
+    "torque_left_nm",
+    "torque_right_nm",
+    "load_left",
+    "load_right",
+    "g",
+    "g_held",
+];
+
 /// Which columns a table must have, and what they hold.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Record {
@@ -185,23 +195,20 @@ pub enum Record {
     Robot,
 }
 
-/// The columns `record` needs that `table` lacks, in header order.
+/// The columns `record` needs that `table` lacks.
 fn missing_columns(table: &CsvTable, record: Record) -> Vec<String> {
     let mut needed = vec!["t_s".to_string()];
     if record == Record::Simulated {
         needed.extend(["head_x_m", "head_y_m"].map(String::from));
     }
     for joint in 1..=JOINT_COUNT {
-        let used =
-            JOINT_COLUMNS.iter().filter(|name| !name.starts_with("goal") && !name.starts_with("cable"));
-        needed.extend(used.map(|name| format!("{name}_{joint}")));
+        needed.extend(DRAWN_JOINT_COLUMNS.iter().map(|name| format!("{name}_{joint}")));
     }
     if record == Record::Simulated {
         for segment in 0..SEGMENT_COUNT {
             needed.extend(SEGMENT_COLUMNS.iter().map(|name| segment_column(segment, name)));
         }
     }
-    needed.extend((1..=JOINT_COUNT).map(|joint| format!("g_held_{joint}")));
     if record == Record::Simulated {
         needed.push(POST_FORCES_COLUMN.into());
     }

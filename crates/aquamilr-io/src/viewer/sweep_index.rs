@@ -78,7 +78,8 @@ impl ConfigurationCard {
              <dt>distance</dt><dd>median {median:.2} m, mean {mean:.2} m</dd>\
              <dt>mean speed</dt><dd>{speed} ± {sd} mm/s</dd></dl>\n{trial}\n{replay}\n</article>",
             index = self.index,
-            settings = escape_html(&self.settings.join(", ")).replace(", ", "<br>"),
+            settings =
+                self.settings.iter().map(|setting| escape_html(setting)).collect::<Vec<_>>().join("<br>"),
             width = if rate.is_finite() { 100.0 * rate } else { 0.0 },
             success = percent("success_rate"),
             low = percent("success_low_95"),
