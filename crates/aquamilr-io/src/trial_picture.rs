@@ -1,8 +1,8 @@
-//! `trial.svg`: the posts, the region, the head's path and the body's outline at intervals.
+//! `trial.svg`: the posts, the region, the head's path and the body's hull at intervals.
 
 use std::path::Path;
 
-use aquamilr_sim::{Model, TickRecord, TrialResult};
+use aquamilr_sim::{Model, TickRecord, TrialResult, segment_hull};
 use plotters::prelude::*;
 
 use crate::error::IoError;
@@ -17,15 +17,6 @@ fn circle(centre: [f64; 2], radius: f64) -> Vec<(f64, f64)> {
             let angle = std::f64::consts::TAU * k as f64 / 32.0;
             (centre[0] + radius * angle.cos(), centre[1] + radius * angle.sin())
         })
-        .collect()
-}
-
-fn segment_outline(x: f64, y: f64, heading: f64, length: f64, width: f64) -> Vec<(f64, f64)> {
-    let (c, s) = (heading.cos(), heading.sin());
-    let (hl, hw) = (length / 2.0, width / 2.0);
-    [(hl, hw), (-hl, hw), (-hl, -hw), (hl, -hw), (hl, hw)]
-        .iter()
-        .map(|&(u, v)| (x + u * c - v * s, y + u * s + v * c))
         .collect()
 }
 
@@ -94,14 +85,14 @@ pub fn trial_svg(
             )
             .map_err(|e| draw_error(&e))?;
         let outlines = outline_ticks(ticks, OUTLINES);
-        let body_width = model.scenario.body.width_m;
         for (k, tick) in outlines.iter().enumerate() {
             let shade = 0.35 + 0.65 * k as f64 / (outlines.len().max(2) - 1) as f64;
             let fill = RGBColor(230, 150, 60).mix(0.35 * shade);
             let edge = RGBColor(170, 90, 20).mix(shade);
-            for (index, (pose, segment)) in tick.segments.iter().zip(&model.segments).enumerate() {
-                let outline =
-                    segment_outline(pose.x_m, pose.y_m, pose.heading_rad, segment.length_m, body_width);
+            for (index, pose) in tick.segments.iter().enumerate() {
+                // The simulator's hull, as it collides.
+                let outline: Vec<(f64, f64)> =
+                    segment_hull(model, index).outline_m(pose, 8).iter().map(|&[x, y]| (x, y)).collect();
                 let face = if index == 0 { RGBColor(170, 90, 20).mix(0.6 * shade) } else { fill };
                 chart
                     .draw_series(std::iter::once(Polygon::new(outline.clone(), face.filled())))
