@@ -95,6 +95,7 @@ impl Browser {
                 "--disable-component-update",
                 "--disable-sync",
                 "--disable-extensions",
+                "--disable-dev-shm-usage",
                 "--hide-scrollbars",
                 "--remote-debugging-pipe",
                 &format!("--user-data-dir={}", user_data.display()),

@@ -45,6 +45,13 @@ fn readout_s(browser: &mut Browser) -> f64 {
     })
 }
 
+/// Waits (up to 10 s) for the readout to pass `t_s`; whether it did.
+fn readout_passes(browser: &mut Browser, t_s: f64) -> bool {
+    let expression =
+        format!("parseFloat(document.getElementById('time-readout').textContent.slice(4)) > {t_s}");
+    browser.wait_for(&expression, Duration::from_secs(10))
+}
+
 fn playing(browser: &mut Browser) -> bool {
     browser.evaluate("document.getElementById('play').classList.contains('playing')")
         == serde_json::json!(true)
@@ -118,10 +125,7 @@ fn deep_links_open_at_their_time_and_can_start_playing() {
         )
     );
     assert!(
-        browser.wait_for(
-            "parseFloat(document.getElementById('time-readout').textContent.slice(4)) > 1.1",
-            Duration::from_secs(10)
-        ),
+        readout_passes(&mut browser, 1.1),
         "#play starts playing from #t: the readout stays at {} s",
         readout_s(&mut browser)
     );
@@ -148,10 +152,7 @@ fn play_pause_space_and_arrows_move_the_time_as_they_say() {
 
     browser.click("#play");
     assert!(
-        browser.wait_for(
-            "parseFloat(document.getElementById('time-readout').textContent.slice(4)) > 0.2",
-            Duration::from_secs(10)
-        ),
+        readout_passes(&mut browser, 0.2),
         "pressing play advances the time readout (still {} s)",
         readout_s(&mut browser)
     );
@@ -175,16 +176,7 @@ fn play_pause_space_and_arrows_move_the_time_as_they_say() {
     assert_eq!(browser.evaluate("document.activeElement.id"), "play", "the clicked button has the focus");
     browser.press(Key::Space);
     assert!(playing(&mut browser), "space plays");
-    assert!(
-        browser.wait_for(
-            &format!(
-                "parseFloat(document.getElementById('time-readout').textContent.slice(4)) > {}",
-                back + 0.1
-            ),
-            Duration::from_secs(10)
-        ),
-        "space plays: the readout moves"
-    );
+    assert!(readout_passes(&mut browser, back + 0.1), "space plays: the readout moves");
     browser.press(Key::Space);
     assert!(!playing(&mut browser), "space pauses");
 

@@ -7,7 +7,7 @@ use aquamilr_sim::{Model, Scenario};
 use serde_json::Value;
 
 use super::page::replay_html;
-use super::replay::{ControllerSummary, HeadTrack, Record, Replay, ReplayHeader, Scene, TickSeries};
+use super::replay::{ControllerSummary, HeadTrack, RecordSource, Replay, ReplayHeader, Scene, TickSeries};
 use super::sweep_index::{ConfigurationCard, TrialZero, sweep_index_html};
 use crate::error::IoError;
 use crate::figures::csv_table::CsvTable;
@@ -111,7 +111,7 @@ pub fn trial_replay(report: &Value, report_path: &Path, trajectory: &CsvTable) -
         header,
         scene: Some(Scene::of(&model, true)),
         controller: ControllerSummary::of(&model),
-        ticks: TickSeries::read(trajectory, Record::Simulated, pulley_radius_m(&model))?,
+        ticks: TickSeries::read(trajectory, RecordSource::Simulated, pulley_radius_m(&model))?,
     })
 }
 
@@ -125,7 +125,7 @@ pub fn robot_replay(
 ) -> Result<Replay, IoError> {
     let scenario = field(summary, "scenario", summary_path)?;
     let model = model_of(scenario, summary_path)?;
-    let mut ticks = TickSeries::read(trajectory, Record::Robot, pulley_radius_m(&model))?;
+    let mut ticks = TickSeries::read(trajectory, RecordSource::Robot, pulley_radius_m(&model))?;
     if let Some(track) = track {
         ticks.set_head_track(track);
     }
@@ -304,7 +304,7 @@ fn sweep_pages(dir: &Path) -> Result<Vec<(PathBuf, String)>, IoError> {
                 header,
                 scene: Some(Scene::of(&model, true)),
                 controller: ControllerSummary::of(&model),
-                ticks: TickSeries::read(&table, Record::Simulated, pulley_radius_m(&model))?,
+                ticks: TickSeries::read(&table, RecordSource::Simulated, pulley_radius_m(&model))?,
             };
             pages.push((dir.join(&replay_name), replay_html(&replay)));
         }

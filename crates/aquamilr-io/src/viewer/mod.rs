@@ -20,6 +20,7 @@ pub use folder::{
 };
 pub use page::replay_html;
 pub use replay::{
-    ControllerSummary, HeadTrack, JointSeries, Record, Replay, ReplayHeader, Scene, SegmentSeries, TickSeries,
+    ControllerSummary, HeadTrack, JointSeries, RecordSource, Replay, ReplayHeader, Scene, SegmentSeries,
+    TickSeries,
 };
 pub use sweep_index::{ConfigurationCard, TrialZero};

@@ -188,7 +188,7 @@ const DRAWN_JOINT_COLUMNS: [&str; 8] = [
 
 /// Which columns a table must have, and what they hold.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Record {
+pub enum RecordSource {
     /// The simulator's: every column, the body drawn from the segment poses.
     Simulated,
     /// The robot's: time and joints only (it measures no pose and no contact).
@@ -196,20 +196,20 @@ pub enum Record {
 }
 
 /// The columns `record` needs that `table` lacks.
-fn missing_columns(table: &CsvTable, record: Record) -> Vec<String> {
+fn missing_columns(table: &CsvTable, record: RecordSource) -> Vec<String> {
     let mut needed = vec!["t_s".to_string()];
-    if record == Record::Simulated {
+    if record == RecordSource::Simulated {
         needed.extend(["head_x_m", "head_y_m"].map(String::from));
     }
     for joint in 1..=JOINT_COUNT {
         needed.extend(DRAWN_JOINT_COLUMNS.iter().map(|name| format!("{name}_{joint}")));
     }
-    if record == Record::Simulated {
+    if record == RecordSource::Simulated {
         for segment in 0..SEGMENT_COUNT {
             needed.extend(SEGMENT_COLUMNS.iter().map(|name| segment_column(segment, name)));
         }
     }
-    if record == Record::Simulated {
+    if record == RecordSource::Simulated {
         needed.push(POST_FORCES_COLUMN.into());
     }
     needed.retain(|name| table.column(name).is_err());
@@ -232,7 +232,7 @@ fn lacks(table: &CsvTable, missing: &[String]) -> IoError {
 impl TickSeries {
     /// Reads the series of `table`, a `trajectory.csv` of kind `record`; cable tension is the
     /// shaft torque over `pulley_radius_m`. Rows without a time are skipped.
-    pub fn read(table: &CsvTable, record: Record, pulley_radius_m: f64) -> Result<Self, IoError> {
+    pub fn read(table: &CsvTable, record: RecordSource, pulley_radius_m: f64) -> Result<Self, IoError> {
         let missing = missing_columns(table, record);
         if !missing.is_empty() {
             return Err(lacks(table, &missing));
@@ -266,7 +266,7 @@ impl TickSeries {
             }
         };
         ticks.joints = (1..=JOINT_COUNT).map(joint).collect();
-        if record == Record::Simulated {
+        if record == RecordSource::Simulated {
             ticks.head_x_m = series("head_x_m", POSITION_DECIMALS, 1.0);
             ticks.head_y_m = series("head_y_m", POSITION_DECIMALS, 1.0);
             ticks.segments = (0..SEGMENT_COUNT)
