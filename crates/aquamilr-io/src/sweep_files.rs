@@ -141,6 +141,18 @@ pub fn folder_plan(dir: &Path) -> Result<Plan, IoError> {
     Ok(plan)
 }
 
+/// The plan recorded in a finished sweep folder's `sweep.json`: its definition expanded over
+/// its resolved base scenario, for reading the folder back. Unlike [`folder_plan`] it does not
+/// ask that this aquamilr version would make the same sweep of it.
+pub fn sweep_json_plan(dir: &Path) -> Result<Plan, IoError> {
+    let path = dir.join("sweep.json");
+    let stored = read_json(&path)?;
+    let invalid = |message: String| IoError::Sweep { path: path.clone(), message };
+    let definition: SweepDefinition =
+        serde_path_to_json(stored["definition"].clone()).map_err(|e| invalid(format!("definition: {e}")))?;
+    Plan::new(definition, stored["base_scenario"].clone()).map_err(|e| invalid(e.to_string()))
+}
+
 /// The finished trials journalled in `dir` (complete lines only), sorted.
 pub fn read_journal(dir: &Path) -> Result<Vec<TrialRecord>, IoError> {
     let path = dir.join(JOURNAL);
@@ -382,7 +394,8 @@ fn first_difference(found: &Value, wanted: &Value, at: &str) -> String {
     }
 }
 
-fn varied_columns(plan: &Plan, index: usize) -> Vec<String> {
+/// The cells of configuration `index`'s varied keys in trials.csv and summary.csv.
+pub(crate) fn varied_columns(plan: &Plan, index: usize) -> Vec<String> {
     plan.configurations[index].values.iter().map(|v| v.to_string()).collect()
 }
 
@@ -418,13 +431,12 @@ pub fn trials_csv(plan: &Plan, records: &[TrialRecord]) -> Vec<u8> {
     csv_bytes(header, rows)
 }
 
-/// summary.csv: per configuration, n, a count per outcome, success rate with its Wilson 95 %
-/// interval, median and mean +- sd distance, mean speed +- sd.
-pub fn summary_csv(plan: &Plan, records: &[TrialRecord]) -> Vec<u8> {
-    let mut header = plan.varied_keys.clone();
-    header.push("n".into());
-    header.extend(Outcome::ALL.map(|o| o.name().to_string()));
-    header.extend(
+/// The columns of summary.csv after the varied keys: `n`, a count per outcome, then the
+/// statistics.
+pub fn summary_columns() -> Vec<String> {
+    let mut columns = vec!["n".to_string()];
+    columns.extend(Outcome::ALL.map(|o| o.name().to_string()));
+    columns.extend(
         [
             "success_rate",
             "success_low_95",
@@ -437,6 +449,14 @@ pub fn summary_csv(plan: &Plan, records: &[TrialRecord]) -> Vec<u8> {
         ]
         .map(String::from),
     );
+    columns
+}
+
+/// summary.csv: per configuration, n, a count per outcome, success rate with its Wilson 95 %
+/// interval, median and mean +- sd distance, mean speed +- sd.
+pub fn summary_csv(plan: &Plan, records: &[TrialRecord]) -> Vec<u8> {
+    let mut header = plan.varied_keys.clone();
+    header.extend(summary_columns());
     let rows = record::summaries(plan, records)
         .into_iter()
         .map(|s| {

@@ -1,8 +1,8 @@
-//! `trial.svg`: the posts, the region, the head's path and the body's outline at intervals.
+//! `trial.svg`: the posts, the region, the head's path and the body's hull at intervals.
 
 use std::path::Path;
 
-use aquamilr_sim::{Model, TickRecord, TrialResult};
+use aquamilr_sim::{Model, TickRecord, TrialResult, segment_hull};
 use plotters::prelude::*;
 
 use crate::error::IoError;
@@ -89,8 +89,10 @@ pub fn trial_svg(
             let shade = 0.35 + 0.65 * k as f64 / (outlines.len().max(2) - 1) as f64;
             let fill = RGBColor(230, 150, 60).mix(0.35 * shade);
             let edge = RGBColor(170, 90, 20).mix(shade);
-            for (index, (pose, hull)) in tick.segments.iter().zip(&model.hull).enumerate() {
-                let outline: Vec<(f64, f64)> = hull.outline(pose, 9).iter().map(|p| (p[0], p[1])).collect();
+            for (index, pose) in tick.segments.iter().enumerate() {
+                // The simulator's hull, as it collides.
+                let outline: Vec<(f64, f64)> =
+                    segment_hull(model, index).outline_m(pose, 8).iter().map(|&[x, y]| (x, y)).collect();
                 let face = if index == 0 { RGBColor(170, 90, 20).mix(0.6 * shade) } else { fill };
                 chart
                     .draw_series(std::iter::once(Polygon::new(outline.clone(), face.filled())))

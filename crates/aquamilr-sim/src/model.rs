@@ -4,9 +4,9 @@ use aquamilr_control::{
     CableGeometry, CompliancePolicy, ControllerConfig, FeedbackParams, PolicyForm, Serpenoid,
 };
 
-use crate::body::{SegmentHull, hull};
 use crate::error::SimError;
 use crate::fluid::{SegmentFluid, immersed_depth_m};
+use crate::hull::{SegmentHull, hulls};
 use crate::lattice::post_centres;
 use crate::scenario::{Policy, SEGMENT_COUNT, Scenario};
 use crate::servo::ServoModel;
@@ -126,7 +126,7 @@ impl Model {
             controller,
             geometry,
             segments,
-            hull: hull(&scenario.body.segment_length_m, scenario.body.width_m),
+            hull: hulls(&scenario.body.segment_length_m, scenario.body.width_m),
             joint_range_rad: scenario.body.joint_range_deg.to_radians(),
             servo,
             posts_m: post_centres(&scenario.lattice)?,

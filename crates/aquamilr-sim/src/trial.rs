@@ -12,6 +12,7 @@ use rand::RngExt;
 
 use crate::body::{Pose2, centred_poses};
 use crate::error::SimError;
+use crate::hull::segment_hull;
 use crate::model::Model;
 use crate::record::{Outcome, TickRecord, TickSink, TrialResult};
 use crate::scenario::SEGMENT_COUNT;
@@ -30,10 +31,12 @@ pub struct Start {
 /// Whether the hull at `poses` keeps `clearance_m` from every post.
 pub fn clear_of_posts(model: &Model, poses: &[Pose2; SEGMENT_COUNT], clearance_m: f64) -> bool {
     let post = Ball::new(model.post_radius_m());
-    poses.iter().zip(&model.segments).zip(&model.hull).all(|((pose, segment), hull)| {
-        let hull = Capsule::new(Vector::new(hull.back_m, 0.0), Vector::new(hull.front_m, 0.0), hull.radius_m);
+    poses.iter().enumerate().all(|(k, pose)| {
+        let shape = segment_hull(model, k);
+        let hull =
+            Capsule::new(Vector::new(shape.back_m, 0.0), Vector::new(shape.front_m, 0.0), shape.radius_m);
         let at = Pose::new(Vector::new(pose.x_m, pose.y_m), pose.heading_rad);
-        let reach = segment.length_m / 2.0 + hull.radius + model.post_radius_m() + clearance_m;
+        let reach = shape.reach_m() + model.post_radius_m() + clearance_m;
         model.posts_m.iter().all(|centre| {
             if (centre[0] - pose.x_m).hypot(centre[1] - pose.y_m) > reach {
                 return true;
@@ -177,6 +180,7 @@ fn tick_record(
         alpha_suggested_rad: tick.alpha_suggested_rad,
         alpha_rad: joints.angle_rad,
         g: tick.g,
+        g_held: tick.g_held,
         goal_m: tick.goals_m,
         cable_m: std::array::from_fn(|j| cables[j].map(|c| c.length_m)),
         tension_n: std::array::from_fn(|j| registers[j].map(|r| r.tension_n)),
@@ -185,5 +189,6 @@ fn tick_record(
         present_pwm: std::array::from_fn(|j| registers[j].map(|r| r.present_pwm)),
         load: std::array::from_fn(|j| reading[j].map(|r| r.load_fraction)),
         contact_force_n: world.take_mean_contact_force_n(),
+        post_forces: world.take_post_forces(),
     }
 }
