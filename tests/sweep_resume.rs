@@ -1,7 +1,8 @@
 //! Nothing finished is lost: each trial is journalled and flushed as it finishes. A sweep
 //! killed with SIGKILL mid-run and run again skips what was done and ends with the same files
 //! as a run never interrupted; a torn last journal line is dropped and its trial rerun; a
-//! folder holding another sweep's results is refused, never mixed.
+//! folder holding another sweep's results, or the results of another model (its definition
+//! carries another model fingerprint), is refused, never mixed.
 
 mod sweep_support;
 
@@ -72,4 +73,25 @@ fn another_sweep_in_the_same_folder_is_refused() {
     assert_eq!(other.status.code(), Some(2));
     let stderr = String::from_utf8_lossy(&other.stderr);
     assert!(stderr.contains("different sweep") && stderr.contains("definition.seed"), "{stderr}");
+}
+
+#[test]
+fn a_folder_made_by_another_model_is_refused_naming_both_fingerprints() {
+    let dir = small_sweep(1, 5.0);
+    assert!(aquamilr(&["sweep", "sweep.json", "--out", "out"], dir.path()).status.success());
+    let definition = dir.path().join("out/definition.json");
+    let mut stored: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&definition).unwrap()).unwrap();
+    assert_eq!(stored["model_fingerprint"], aquamilr_sim::MODEL_FINGERPRINT);
+    stored["model_fingerprint"] = serde_json::json!("00000000deadbeef");
+    std::fs::write(&definition, serde_json::to_string_pretty(&stored).unwrap()).unwrap();
+    let rerun = aquamilr(&["sweep", "sweep.json", "--out", "out"], dir.path());
+    assert_eq!(rerun.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&rerun.stderr);
+    assert!(
+        stderr.contains("00000000deadbeef")
+            && stderr.contains(aquamilr_sim::MODEL_FINGERPRINT)
+            && stderr.contains("stale"),
+        "{stderr}"
+    );
 }
