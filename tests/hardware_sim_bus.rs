@@ -275,6 +275,58 @@ fn assert_log_follows_the_simulator(runs: &Runs, model: &Model) {
     }
 }
 
+/// The robot log's bytes, pinned (SipHash-1-3, keys 0, 0) like the simulator's outputs in
+/// `outputs_pinned.rs`: the refactoring of the loop, the tick record and the CSV writer must
+/// not move them. `AQUAMILR_PRINT_PINS=1` prints the value instead of checking it.
+fn pin_robot_log(name: &str, log: &[TickLog], pinned: &str) {
+    use std::hash::Hasher;
+    let bytes = robot_log_csv(log);
+    let mut hasher = siphasher::sip::SipHasher13::new_with_keys(0, 0);
+    hasher.write(&bytes);
+    let found = format!("{:016x}", hasher.finish());
+    if std::env::var_os("AQUAMILR_PRINT_PINS").is_some() {
+        eprintln!("PIN {name} {found}");
+        return;
+    }
+    assert_eq!(found, pinned, "{name} changed");
+}
+
+/// The robot log as `hardware run` writes it (a copy of its writer at the time of pinning).
+fn robot_log_csv(log: &[TickLog]) -> Vec<u8> {
+    use std::collections::BTreeMap;
+    let mut columns = aquamilr_io::trajectory::header();
+    columns.extend(["overrun_s", "missed_reads"].map(String::from));
+    let mut writer = csv::Writer::from_writer(Vec::new());
+    writer.write_record(&columns).unwrap();
+    for log in log {
+        let mut values = BTreeMap::new();
+        values.insert("t_s".to_string(), log.t_s);
+        for joint in 0..JOINT_COUNT {
+            let number = joint + 1;
+            values
+                .insert(format!("alpha_suggested_deg_{number}"), log.alpha_suggested_rad[joint].to_degrees());
+            values.insert(format!("alpha_deg_{number}"), log.alpha_rad[joint].to_degrees());
+            values.insert(format!("g_{number}"), log.g[joint]);
+            values.insert(format!("g_held_{number}"), if log.g_held[joint] { 1.0 } else { 0.0 });
+            for side in Side::BOTH {
+                let name = side.name();
+                values.insert(format!("torque_{name}_nm_{number}"), *log.shaft_torque_nm[joint].get(side));
+                values.insert(format!("goal_{name}_mm_{number}"), log.goal_m[joint].get(side) * 1e3);
+                values.insert(format!("cable_{name}_mm_{number}"), log.cable_m[joint].get(side) * 1e3);
+                values.insert(format!("load_{name}_{number}"), *log.load[joint].get(side));
+            }
+        }
+        values.insert("overrun_s".to_string(), log.overrun_s);
+        let missed = log.missed_reads.iter().flat_map(|pair| [pair.left, pair.right]).max().unwrap_or(0);
+        values.insert("missed_reads".to_string(), f64::from(missed));
+        values.retain(|_, value| !value.is_nan());
+        let row =
+            columns.iter().map(|column| values.get(column.as_str()).map(f64::to_string).unwrap_or_default());
+        writer.write_record(row).unwrap();
+    }
+    writer.into_inner().unwrap()
+}
+
 #[test]
 fn a_robot_log_through_the_bus_is_the_simulation() {
     let model = model("regular_lattice.json", false, 5.0);
@@ -282,6 +334,7 @@ fn a_robot_log_through_the_bus_is_the_simulation() {
     assert_eq!(runs.log.len(), 100);
     assert_log_is_the_simulation(&runs, &model);
     assert_log_follows_the_simulator(&runs, &model);
+    pin_robot_log("robot log, regular lattice, seed 1", &runs.log, "68150435d2eed26e");
 }
 
 #[test]
