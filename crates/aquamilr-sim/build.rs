@@ -1,7 +1,8 @@
 //! The model fingerprint: a hash of everything that decides what a trial does, so that results
 //! made by another model are recognised as stale. It covers the physics and the controller's
 //! core (`aquamilr-sim/src`, `aquamilr-control/src` outside the Dynamixel backend, whose
-//! scenario defaults live in those files too), the vendored rapier's patch and manifest, and
+//! scenario defaults live in those files too), the servo's facts (`aquamilr-xl430/src`, the
+//! defaults of `servo.*`), the vendored rapier's patch and manifest, and
 //! the versions of rapier and parry in `Cargo.lock`.
 
 use std::hash::Hasher;
@@ -28,6 +29,7 @@ fn main() {
     let mut sources = Vec::new();
     files(&crate_dir.join("src"), &[], &mut sources);
     files(&root.join("crates/aquamilr-control/src"), &["dynamixel", "dynamixel.rs"], &mut sources);
+    files(&root.join("crates/aquamilr-xl430/src"), &[], &mut sources);
     sources.push(root.join("vendor/rapier2d-f64/aquamilr.patch"));
     sources.push(root.join("vendor/rapier2d-f64/Cargo.toml"));
     sources.sort();

@@ -18,10 +18,9 @@ use clap::Args;
 
 use crate::UsageError;
 
-/// Continuous torque of a Dynamixel as a fraction of its stall torque (ROBOTIS's rule for
-/// models rated at stall: continuous = 0.2 x stall). Time above a torque fraction theta is
-/// allowed while it alone stays within that thermal budget: `p theta^2 <= 0.2^2`.
-const CONTINUOUS_TORQUE_FRACTION: f64 = 0.2;
+/// Time above a torque fraction theta is allowed while it alone stays within the thermal budget
+/// of the servo's continuous torque: `p theta^2 <= CONTINUOUS_TORQUE_FRACTION^2`.
+use aquamilr_xl430::{CONTINUOUS_TORQUE_FRACTION, VELOCITY_UNIT_RPM};
 
 /// The share of a control period left for the controller: the backend gives 80 % of it to the
 /// tick's bus exchanges (`RobotConfig::attempt_timeout_s`).
@@ -29,9 +28,6 @@ const COMPUTE_SHARE_OF_PERIOD: f64 = 0.2;
 
 /// The quantile of controller compute times judged (the rest are the OS's, not the code's).
 const COMPUTE_QUANTILE: f64 = 0.999;
-
-/// Present Velocity / Profile Velocity unit, rpm.
-const VELOCITY_UNIT_RPM: f64 = 0.229;
 
 /// Arguments of `aquamilr validate`.
 #[derive(Args)]
@@ -134,10 +130,9 @@ fn robot(args: &ValidateArgs) -> anyhow::Result<(RobotConfig, String)> {
                 .map_err(|error| usage(format!("robot file {}: {error}", path.display())))?;
             Ok((robot, path.display().to_string()))
         }
-        None => Ok((
-            RobotConfig { operating_mode: 4, ..RobotConfig::default() },
-            "the lab's defaults in extended position mode (no --robot)".into(),
-        )),
+        None => {
+            Ok((RobotConfig::default(), "the lab's defaults in extended position mode (no --robot)".into()))
+        }
     }
 }
 

@@ -1,24 +1,9 @@
 //! The motor behind one servo ID: a small trait and the default speed-limited model.
 
-use crate::registers::address;
 use crate::table::ControlTable;
-
-/// Encoder ticks per output-shaft turn.
-pub const TICKS_PER_TURN: f64 = 4096.0;
-
-/// No-load speed of the 2XL430-W250 at 11.1 V (rpm).
-pub const NO_LOAD_SPEED_RPM: f64 = 57.0;
-
-/// One unit of Present Velocity, Goal Velocity, Profile Velocity and Velocity Limit (rpm).
-pub const VELOCITY_UNIT_RPM: f64 = 0.229;
-
-/// Present Load full scale: ±1000 units of 0.1 %.
-pub const LOAD_FULL_SCALE: f64 = 1000.0;
-
-/// Converts rpm to ticks per second.
-pub fn rpm_to_ticks_per_s(speed_rpm: f64) -> f64 {
-    speed_rpm * TICKS_PER_TURN / 60.0
-}
+use aquamilr_xl430::{
+    LOAD_FULL_SCALE, NO_LOAD_SPEED_RPM, TICKS_PER_TURN, VELOCITY_UNIT_RPM, address, rpm_to_ticks_per_s,
+};
 
 /// A motor model: moves the present state of one axis for `dt_s` of injected time.
 ///

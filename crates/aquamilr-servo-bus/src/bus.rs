@@ -12,9 +12,9 @@ use crate::packet::{
     BROADCAST_ID, InstructionPacket, MAX_DEVICE_ID, StatusPacket, encode_status, instruction,
 };
 use crate::parser::{Frame, InstructionParser};
-use crate::registers::address;
 use crate::servo::VirtualServo;
 use crate::status_error::StatusError;
+use aquamilr_xl430::address;
 
 /// How to build a bus.
 #[derive(Clone, Debug, PartialEq, Eq)]

@@ -35,17 +35,16 @@ mod packet;
 mod parser;
 #[cfg(unix)]
 mod pty;
-mod registers;
 mod servo;
 mod status_error;
 mod stuffing;
 mod table;
 mod transport;
 
-pub use axis::{
-    AxisModel, LOAD_FULL_SCALE, NO_LOAD_SPEED_RPM, SpeedLimitedAxis, TICKS_PER_TURN, VELOCITY_UNIT_RPM,
-    rpm_to_ticks_per_s,
-};
+/// The control table's addresses and Hardware Error bits, defined in `aquamilr-xl430` (the
+/// servo's facts) and re-exported for the wire-level code and tests that use them with the bus.
+pub use aquamilr_xl430::{address, hardware_error};
+pub use axis::{AxisModel, SpeedLimitedAxis};
 pub use bus::{BusConfig, Reply, SPOILED_LOG_LEN, ServoSnapshot, VirtualBus};
 pub use crc::crc16;
 pub use error::BusError;
@@ -57,12 +56,8 @@ pub use packet::{
 pub use parser::{Frame, InstructionParser, MAX_PACKET_LENGTH};
 #[cfg(unix)]
 pub use pty::{PtyOptions, PtyServer};
-pub use registers::{
-    Access, Area, FIRMWARE_VERSION, MODEL_NUMBER_2XL430_W250, OPERATING_MODES, REGISTERS, Register,
-    TABLE_LEN, address, hardware_error, register_at,
-};
-pub use servo::{VirtualServo, WATCHDOG_UNIT_S};
+pub use servo::VirtualServo;
 pub use status_error::{ALERT_BIT, StatusError};
 pub use stuffing::{stuff, unstuff};
-pub use table::{ControlTable, POSITION_MODE, WATCHDOG_TRIPPED};
+pub use table::ControlTable;
 pub use transport::{ServeClock, lock_bus, serve_stream};

@@ -2,12 +2,9 @@
 
 use crate::axis::{AxisModel, SpeedLimitedAxis};
 use crate::faults::ServoFaults;
-use crate::registers::address;
 use crate::status_error::{ALERT_BIT, StatusError};
-use crate::table::{ControlTable, WATCHDOG_TRIPPED};
-
-/// Bus Watchdog unit (s).
-pub const WATCHDOG_UNIT_S: f64 = 0.020;
+use crate::table::ControlTable;
+use aquamilr_xl430::{WATCHDOG_TRIPPED, WATCHDOG_UNIT_MS, address};
 
 /// Slack on time comparisons so that sums of float steps trip on time (s).
 const TIME_EPSILON_S: f64 = 1e-9;
@@ -87,7 +84,9 @@ impl VirtualServo {
         let armed = self.table.torque_enabled() && (1..=127).contains(&watchdog);
         if !armed {
             self.last_contact_s = now_s;
-        } else if now_s - self.last_contact_s + TIME_EPSILON_S >= watchdog as f64 * WATCHDOG_UNIT_S {
+        } else if now_s - self.last_contact_s + TIME_EPSILON_S
+            >= watchdog as f64 * f64::from(WATCHDOG_UNIT_MS) / 1000.0
+        {
             self.trip_watchdog();
         }
         self.axis.advance(&mut self.table, dt_s);

@@ -1,13 +1,8 @@
 //! One servo's control table as plain bytes, with the host's read/write rules (access, range, locks).
 
-use crate::registers::{Access, Area, OPERATING_MODES, REGISTERS, Register, TABLE_LEN, address, register_at};
 use crate::status_error::StatusError;
-
-/// Operating Mode value of (single-turn) position control.
-pub const POSITION_MODE: u8 = 3;
-
-/// Bus Watchdog raw value once the watchdog has tripped (-1 as i8).
-pub const WATCHDOG_TRIPPED: u8 = 0xFF;
+use aquamilr_xl430::operating_mode::{self, POSITION as POSITION_MODE};
+use aquamilr_xl430::{Access, Area, REGISTERS, Register, TABLE_LEN, WATCHDOG_TRIPPED, address, register_at};
 
 /// A 2XL430-W250 control table: [`TABLE_LEN`] bytes, little-endian items laid out as [`REGISTERS`].
 ///
@@ -122,7 +117,7 @@ impl ControlTable {
             return Err(StatusError::DataRange);
         }
         match register.address {
-            address::OPERATING_MODE if !OPERATING_MODES.iter().any(|&mode| i64::from(mode) == value) => {
+            address::OPERATING_MODE if !operating_mode::ALL.iter().any(|&mode| i64::from(mode) == value) => {
                 Err(StatusError::DataRange)
             }
             address::BUS_WATCHDOG if self.watchdog_tripped() && value != 0 => Err(StatusError::DataRange),

@@ -3,9 +3,8 @@
 
 use std::sync::{Arc, Mutex, PoisonError};
 
-use aquamilr_servo_bus::{
-    AxisModel, ControlTable, LOAD_FULL_SCALE, TICKS_PER_TURN, VELOCITY_UNIT_RPM, address, hardware_error,
-};
+use aquamilr_servo_bus::{AxisModel, ControlTable};
+use aquamilr_xl430::{LOAD_FULL_SCALE, TICKS_PER_TURN, VELOCITY_UNIT_RPM, address, hardware_error};
 
 use crate::pulleys::present_ticks;
 use crate::robot::{AxisCommand, SharedRobot};
@@ -130,14 +129,16 @@ mod tests {
             };
             let goal = present(&bus, id) as i32 + change_ticks;
             let table = &mut bus.servo_mut(id).unwrap().table;
-            table.write(address::OPERATING_MODE, &[4]).unwrap();
+            table
+                .write(address::OPERATING_MODE, &[aquamilr_xl430::operating_mode::EXTENDED_POSITION])
+                .unwrap();
             table.write(address::GOAL_POSITION, &goal.to_le_bytes()).unwrap();
             table.write(address::TORQUE_ENABLE, &[1]).unwrap();
         }
         let mut stalled_s = 0.0;
         for _ in 0..80 {
             advance_settled(&mut bus, 0.05);
-            if bridge.snapshot().shaft_torque_nm[2].left > 0.99 * 1.4 {
+            if bridge.snapshot().shaft_torque_nm[2].left > 0.99 * aquamilr_xl430::STALL_TORQUE_NM {
                 stalled_s += 0.05;
             }
         }

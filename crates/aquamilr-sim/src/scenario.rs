@@ -254,9 +254,9 @@ impl Default for Cable {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct Servo {
-    /// Stall torque T, N m (paper: 1.4).
+    /// Stall torque T, N m (default `aquamilr_xl430::STALL_TORQUE_NM`, the paper's 1.4).
     pub stall_torque_nm: f64,
-    /// No-load speed, rpm (e-manual: 57 at 11.1 V).
+    /// No-load speed, rpm (default `aquamilr_xl430::NO_LOAD_SPEED_RPM`, the e-manual's 57 at 11.1 V).
     pub no_load_speed_rpm: f64,
     /// Pulley radius, mm (lab code: 4096 ticks of 0.0073 mm a turn = 4.76).
     pub pulley_radius_mm: f64,
@@ -279,8 +279,8 @@ pub struct Servo {
 impl Default for Servo {
     fn default() -> Self {
         Self {
-            stall_torque_nm: 1.4,
-            no_load_speed_rpm: 57.0,
+            stall_torque_nm: aquamilr_xl430::STALL_TORQUE_NM,
+            no_load_speed_rpm: aquamilr_xl430::NO_LOAD_SPEED_RPM,
             pulley_radius_mm: 4.76,
             saturation_error_deg: 15.6,
             backdrive_torque_nm: 0.05,

@@ -1,7 +1,8 @@
 //! `aquamilr hardware scan`: one line per servo that answers a broadcast ping, with how its own
 //! pings came back, and a verdict on the bus's quality.
 
-use aquamilr_control::dynamixel::{NOISY_BUS_ADVICE, ScanReport, registers::MODEL_2XL430_W250, scan};
+use aquamilr_control::dynamixel::{NOISY_BUS_ADVICE, ScanReport, scan};
+use aquamilr_xl430::MODEL_NUMBER;
 use clap::Args;
 
 use super::robot_file::backend_error;
@@ -34,7 +35,7 @@ pub fn run(args: ScanArgs) -> anyhow::Result<()> {
         );
     }
     for servo in &report.servos {
-        let name = if servo.model == MODEL_2XL430_W250 { " (2XL430-W250)" } else { "" };
+        let name = if servo.model == MODEL_NUMBER { " (2XL430-W250)" } else { "" };
         println!(
             "ID {:3}  model {}{name}  firmware {}  replies {}/{}  corrupt {}",
             servo.id,

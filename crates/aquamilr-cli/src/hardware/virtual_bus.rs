@@ -59,7 +59,7 @@ fn usage(message: String) -> anyhow::Error {
 pub fn sim_robot(path: Option<&Path>) -> anyhow::Result<RobotConfig> {
     match path {
         Some(path) => robot_file::load(path),
-        None => Ok(RobotConfig { operating_mode: 4, ..RobotConfig::default() }),
+        None => Ok(RobotConfig::default()),
     }
 }
 

@@ -6,7 +6,9 @@ use serde::{Deserialize, Serialize};
 use crate::cable::{CablePair, Side};
 use crate::gait::JOINT_COUNT;
 
-use super::registers::{BAUD_RATES, EXTENDED_POSITION_RANGE_TICKS, MAX_ID, PWM_LIMIT_MAX, WATCHDOG_UNIT_MS};
+use aquamilr_xl430::{
+    BAUD_RATES, EXTENDED_POSITION_RANGE_TICKS, MAX_ID, PWM_LIMIT_MAX, WATCHDOG_UNIT_MS, operating_mode,
+};
 
 /// Why a robot file was refused.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -188,7 +190,7 @@ impl Default for RobotConfig {
         Self {
             port: "/dev/ttyUSB0".into(),
             baud: 1_000_000,
-            operating_mode: 4,
+            operating_mode: operating_mode::EXTENDED_POSITION,
             servos: JointServos::default(),
             pulley_radius_mm: 4.76,
             pwm_limit: PWM_LIMIT_MAX,
@@ -290,7 +292,7 @@ impl RobotConfig {
     /// The encoder range goals must stay in before the servo's own position limits are known,
     /// ticks: 0..=4095 in position mode, ±1,048,575 in extended position mode.
     pub fn encoder_range_ticks(&self) -> (i32, i32) {
-        if self.operating_mode == 4 {
+        if self.operating_mode == operating_mode::EXTENDED_POSITION {
             (-EXTENDED_POSITION_RANGE_TICKS, EXTENDED_POSITION_RANGE_TICKS)
         } else {
             (0, 4095)
@@ -314,7 +316,7 @@ impl RobotConfig {
             "one of 9600, 57600, 115200, 1000000, 2000000, 3000000, 4000000, 4500000 bit/s",
         )?;
         check(
-            matches!(self.operating_mode, 3 | 4),
+            matches!(self.operating_mode, operating_mode::POSITION | operating_mode::EXTENDED_POSITION),
             "operating_mode",
             self.operating_mode,
             "3 (position) or 4 (extended position)",

@@ -8,9 +8,9 @@ use crate::gait::JOINT_COUNT;
 use super::clock::Clock;
 use super::error::{DynamixelError, FaultCause, ShutdownReport};
 use super::pulley::joint_angle_rad;
-use super::registers::STALL_TORQUE_NM;
 use super::robot::DynamixelRobot;
 use super::tally::ReplyTally;
+use aquamilr_xl430::STALL_TORQUE_NM;
 
 /// What happened in one control tick. Field names follow the simulator's `TickRecord`, so a
 /// sink can write the same `trajectory.csv` columns.

@@ -37,7 +37,6 @@ mod config;
 mod control_loop;
 mod error;
 mod pulley;
-pub mod registers;
 mod retry;
 mod robot;
 mod scan;

@@ -6,7 +6,7 @@
 
 use crate::cable::{CableGeometry, CablePair, Side};
 
-use super::registers::TICKS_PER_TURN;
+use aquamilr_xl430::TICKS_PER_TURN;
 
 /// How one servo's position maps to its cable's length, and the goals it may be sent.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -11,16 +11,22 @@ use crate::gait::JOINT_COUNT;
 use super::config::RobotConfig;
 use super::error::{DynamixelError, FaultCause, HardwareFault, ShutdownReport};
 use super::pulley::CableServo;
-use super::registers::{
-    EXTENDED_POSITION_RANGE_TICKS, LOAD_FULL_SCALE, STATE_BLOCK_LEN, STATE_BLOCK_POSITION_AT,
-    WATCHDOG_TRIPPED, address,
-};
 use super::retry::{RetryPolicy, RetryingBus};
 use super::startup::StartUp;
 use super::tally::{
     CorruptReplies, NOISE_WINDOW_READS, NoiseReport, NoiseSpan, NoiseWindow, ReplyCounts, ReplyTally,
 };
 use super::transfer::{DynamixelBus, ReplyFault, ServoOutcome, ServoReply};
+use aquamilr_xl430::{
+    EXTENDED_POSITION_RANGE_TICKS, LOAD_FULL_SCALE, WATCHDOG_TRIPPED, address, operating_mode,
+};
+
+/// The block one tick reads: Present Load (126, 2), Present Velocity (128, 4), Present
+/// Position (132, 4): 10 bytes from 126.
+pub const STATE_BLOCK_LEN: u16 = 10;
+
+/// Offset of Present Position in the state block.
+const STATE_BLOCK_POSITION_AT: usize = (address::PRESENT_POSITION - address::PRESENT_LOAD) as usize;
 
 /// Servo axes on the robot: two per joint.
 pub const SERVO_COUNT: usize = 2 * JOINT_COUNT;
@@ -227,7 +233,7 @@ impl DynamixelRobot {
             start_up.write(id, address::PROFILE_ACCELERATION, &acceleration, "profile acceleration")?;
             let velocity = config.profile_velocity.to_le_bytes();
             start_up.write(id, address::PROFILE_VELOCITY, &velocity, "profile velocity")?;
-            encoder_range_ticks[slot] = if config.operating_mode == 4 {
+            encoder_range_ticks[slot] = if config.operating_mode == operating_mode::EXTENDED_POSITION {
                 (-EXTENDED_POSITION_RANGE_TICKS, EXTENDED_POSITION_RANGE_TICKS)
             } else {
                 let highest =

@@ -7,12 +7,12 @@ use crate::cable::CablePair;
 
 use super::config::{RobotConfig, ZeroOffsets};
 use super::error::{DynamixelError, StartupRefusal};
-use super::registers::address;
 use super::retry::{RetryPolicy, RetryingBus};
 use super::robot::{SERVO_COUNT, SETUP_TIMEOUT, open_bus};
 use super::startup::StartUp;
 use super::tally::ReplyCounts;
 use super::transfer::{self, DynamixelBus, ReplyFault};
+use aquamilr_xl430::address;
 
 /// One servo that answered a broadcast ping, and how it answered the pings to it alone.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -5,10 +5,10 @@
 use std::borrow::BorrowMut;
 
 use super::error::{DynamixelError, HardwareFault, StartupRefusal, WrongModel};
-use super::registers::{MODEL_2XL430_W250, address};
 use super::retry::{RetryPolicy, RetryingBus};
 use super::tally::CorruptReplies;
 use super::transfer::{DynamixelBus, ReplyFault};
+use aquamilr_xl430::{MODEL_NUMBER, address};
 
 /// The bus during start-up (or calibration), and the policy every step is retried under.
 pub(super) struct StartUp<'a, B> {
@@ -39,7 +39,7 @@ impl<B: BorrowMut<DynamixelBus>> StartUp<'_, B> {
         let mut corrupt = Vec::new();
         for &id in ids {
             let (step, fault) = match self.bus.ping(id, self.policy) {
-                Ok((model, _, _)) if model != MODEL_2XL430_W250 => {
+                Ok((model, _, _)) if model != MODEL_NUMBER => {
                     refusal.wrong_model.push(WrongModel { id, model });
                     continue;
                 }

@@ -1,4 +1,4 @@
-//! The 2XL430-W250 control table layout: every register's address, size, area, access and range.
+//! The control table: every register's address, size, area, access and range.
 
 /// Where a register lives: EEPROM is write-locked while torque is on; RAM resets at reboot.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -129,19 +129,21 @@ pub mod hardware_error {
     pub const ELECTRICAL_SHOCK: u8 = 0x10;
     /// Persistent load above the maximum output.
     pub const OVERLOAD: u8 = 0x20;
+    /// Every bit the e-manual names, with its name. Only a reboot clears a set bit.
+    pub const NAMES: [(u8, &str); 5] = [
+        (INPUT_VOLTAGE, "input voltage"),
+        (OVERHEATING, "overheating"),
+        (ENCODER, "encoder"),
+        (ELECTRICAL_SHOCK, "electrical shock"),
+        (OVERLOAD, "overload"),
+    ];
 }
-
-/// Model Number of the 2XL430-W250.
-pub const MODEL_NUMBER_2XL430_W250: u16 = 1090;
 
 /// Firmware version the virtual servos report.
 pub const FIRMWARE_VERSION: u8 = 46;
 
 /// Bytes in the modelled table: addresses 0..=146 (Present Temperature is the last item).
 pub const TABLE_LEN: usize = 147;
-
-/// Operating Mode values this servo accepts (no current-based mode on the 2XL430).
-pub const OPERATING_MODES: [u8; 4] = [1, 3, 4, 16];
 
 const fn eeprom(name: &'static str, address: u16, size: u16, default: i64, min: i64, max: i64) -> Register {
     Register { name, address, size, area: Area::Eeprom, access: Access::ReadWrite, default, min, max }
@@ -164,10 +166,10 @@ const fn ram_read_only(name: &'static str, address: u16, size: u16, default: i64
 /// Every register of the modelled table, sorted by address. Bytes not covered are reserved:
 /// they read as 0 and refuse writes.
 pub const REGISTERS: &[Register] = &[
-    eeprom_read_only("Model Number", address::MODEL_NUMBER, 2, MODEL_NUMBER_2XL430_W250 as i64),
+    eeprom_read_only("Model Number", address::MODEL_NUMBER, 2, crate::MODEL_NUMBER as i64),
     eeprom_read_only("Model Information", 2, 4, 0),
     eeprom_read_only("Firmware Version", address::FIRMWARE_VERSION, 1, FIRMWARE_VERSION as i64),
-    eeprom("ID", address::ID, 1, 1, 0, 252),
+    eeprom("ID", address::ID, 1, 1, 0, crate::MAX_ID as i64),
     eeprom("Baud Rate", address::BAUD_RATE, 1, 3, 0, 7),
     eeprom("Return Delay Time", address::RETURN_DELAY_TIME, 1, 250, 0, 254),
     eeprom("Drive Mode", address::DRIVE_MODE, 1, 0, 0, 13),
@@ -179,7 +181,7 @@ pub const REGISTERS: &[Register] = &[
     eeprom("Temperature Limit", address::TEMPERATURE_LIMIT, 1, 72, 0, 100),
     eeprom("Max Voltage Limit", 32, 2, 140, 60, 140),
     eeprom("Min Voltage Limit", 34, 2, 60, 60, 140),
-    eeprom("PWM Limit", address::PWM_LIMIT, 2, 885, 0, 885),
+    eeprom("PWM Limit", address::PWM_LIMIT, 2, 885, 0, crate::PWM_LIMIT_MAX as i64),
     eeprom("Velocity Limit", address::VELOCITY_LIMIT, 4, 265, 0, 1023),
     eeprom("Max Position Limit", address::MAX_POSITION_LIMIT, 4, 4095, 0, 4095),
     eeprom("Min Position Limit", address::MIN_POSITION_LIMIT, 4, 0, 0, 4095),
