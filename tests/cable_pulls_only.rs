@@ -65,7 +65,7 @@ fn every_recorded_tension_is_non_negative() {
     run_trial(&model, 3, &mut ticks).unwrap();
     let mut loaded = 0usize;
     for tick in &ticks {
-        for pair in &tick.tension_n {
+        for pair in &tick.body().tension_n {
             assert!(pair.left >= 0.0 && pair.right >= 0.0, "t = {}: {pair:?}", tick.t_s);
             loaded += usize::from(pair.left > 1.0) + usize::from(pair.right > 1.0);
         }

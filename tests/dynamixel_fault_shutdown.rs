@@ -9,9 +9,10 @@
 
 mod dynamixel_support;
 
+use aquamilr_control::TickRecord;
 use aquamilr_control::dynamixel::{
     CorruptReplies, FaultCause, HardwareFault, NOISY_BUS_ADVICE, ReplyFault, RobotConfig, RunOutcome,
-    RunReport, TickLog, run,
+    RunReport, run,
 };
 use aquamilr_servo_bus::{PtyServer, address, hardware_error};
 use dynamixel_support::{BusClock, controller, start_live, torque_on_ids};
@@ -21,7 +22,7 @@ use dynamixel_support::{BusClock, controller, start_live, torque_on_ids};
 fn run_with(
     config: &RobotConfig,
     script: impl for<'a> FnOnce(BusClock<'a>) -> BusClock<'a>,
-) -> (PtyServer, RunReport, Vec<TickLog>) {
+) -> (PtyServer, RunReport, Vec<TickRecord>) {
     let mut controller = controller(false);
     let (server, robot) = start_live(config, &controller);
     let mut log = Vec::new();
@@ -88,9 +89,7 @@ fn corrupt_replies_count_as_missed_reads_until_the_fault() {
     let (server, report, log) = run_with(&RobotConfig::default(), |clock| {
         clock.at(0.5, |bus| bus.faults_mut(8).unwrap().corrupt_reply_crc = true)
     });
-    let RunOutcome::Faulted { tick: 12, t_s: 0.6, cause } = &report.outcome else {
-        panic!("{:?}", report.outcome)
-    };
+    let RunOutcome::Faulted { tick: 12, cause, .. } = &report.outcome else { panic!("{:?}", report.outcome) };
     let FaultCause::MissedReads { ids, consecutive: 3, last: ReplyFault::Corrupt, corrupt } = cause else {
         panic!("{cause:?}")
     };
@@ -102,7 +101,10 @@ fn corrupt_replies_count_as_missed_reads_until_the_fault() {
     assert_eq!(report.replies.of(9).corrupt, 0);
     assert!(cause.to_string().contains("corrupt replies from IDs [8 (7 of "), "{cause}");
     assert!(cause.to_string().contains(NOISY_BUS_ADVICE), "{cause}");
-    assert_eq!([log[10].missed_reads[3].right, log[11].missed_reads[3].right], [1, 2]);
+    assert_eq!(
+        [log[10].bus.unwrap().missed_reads[3].right, log[11].bus.unwrap().missed_reads[3].right],
+        [1, 2]
+    );
     // It still executes what it hears, so its torque is off, but it cannot confirm.
     assert_eq!(report.shutdown.unconfirmed, [8]);
     assert_eq!(torque_on_ids(&server), Vec::<u8>::new());
@@ -117,7 +119,7 @@ fn one_corrupt_tick_is_retried_and_forgotten() {
     });
     assert_eq!(report.outcome, RunOutcome::Completed);
     assert_eq!(log.len(), 60);
-    let missed: Vec<u32> = log.iter().map(|record| record.missed_reads[3].right).collect();
+    let missed: Vec<u32> = log.iter().map(|record| record.bus.unwrap().missed_reads[3].right).collect();
     assert_eq!(missed[9..13], [0, 1, 0, 0]);
     assert_eq!(report.shutdown.confirmed_off, all_ids());
     assert_eq!(torque_on_ids(&server), Vec::<u8>::new());

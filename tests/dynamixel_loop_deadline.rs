@@ -8,9 +8,8 @@
 
 mod dynamixel_support;
 
-use aquamilr_control::dynamixel::{
-    CorruptReplies, FaultCause, LogSink, ReplyFault, RobotConfig, RunOutcome, TickLog, run,
-};
+use aquamilr_control::dynamixel::{CorruptReplies, FaultCause, ReplyFault, RobotConfig, RunOutcome, run};
+use aquamilr_control::{Schedule, Sink, TickRecord};
 use dynamixel_support::{BusClock, controller, start_live, torque_on_ids};
 
 #[test]
@@ -25,7 +24,7 @@ fn a_servo_that_stops_answering_does_not_move_the_schedule() {
     // ID 3 (joint 2's left cable) is early in the sync-read list: the replies after it must
     // still land on their own IDs.
     let mut clock = BusClock::new(&server).at(1.0, |bus| bus.faults_mut(3).unwrap().missing = true);
-    let mut log: Vec<TickLog> = Vec::new();
+    let mut log: Vec<TickRecord> = Vec::new();
     let report = run(&mut controller, robot, &mut clock, 5.0, &mut log);
 
     let cause = FaultCause::MissedReads {
@@ -34,17 +33,17 @@ fn a_servo_that_stops_answering_does_not_move_the_schedule() {
         last: ReplyFault::NoReply,
         corrupt: CorruptReplies::default(),
     };
-    assert_eq!(report.outcome, RunOutcome::Faulted { tick: 22, t_s: 1.1, cause });
-    let scheduled: Vec<f64> = (0..=22).map(|k| f64::from(k) / 20.0).collect();
+    assert_eq!(report.outcome, RunOutcome::Faulted { tick: 22, t_s: grid(22), cause });
+    let scheduled: Vec<f64> = (0..=22).map(grid).collect();
     assert_eq!(clock.wakes_s, scheduled, "one wake-up per tick, on the grid");
     let ticks: Vec<u64> = log.iter().map(|record| record.tick).collect();
     assert_eq!(ticks, (0..22).collect::<Vec<u64>>());
-    assert!(log.iter().all(|record| record.t_s == record.tick as f64 / 20.0));
+    assert!(log.iter().all(|record| record.t_s == grid(record.tick)));
     assert!(report.overruns.is_empty() && log.iter().all(|record| record.overrun_s == 0.0));
-    let missed_3: Vec<u32> = log.iter().map(|record| record.missed_reads[1].left).collect();
+    let missed_3: Vec<u32> = log.iter().map(|record| record.bus.unwrap().missed_reads[1].left).collect();
     assert_eq!(missed_3[18..], [0, 0, 1, 2]);
     for record in &log {
-        for (joint, pair) in record.missed_reads.iter().enumerate() {
+        for (joint, pair) in record.bus.unwrap().missed_reads.iter().enumerate() {
             let others = if joint == 1 { vec![pair.right] } else { vec![pair.left, pair.right] };
             assert!(
                 others.iter().all(|&count| count == 0),
@@ -59,6 +58,11 @@ fn a_servo_that_stops_answering_does_not_move_the_schedule() {
     assert_eq!(torque_on_ids(&server), [3]);
 }
 
+/// Tick `k`'s time at the lab's 20 Hz: the one schedule of the loop, `k * (1 / 20)`.
+fn grid(k: u64) -> f64 {
+    Schedule { rate_hz: 20.0, duration_s: f64::INFINITY }.time_s(k)
+}
+
 #[test]
 fn an_overrun_is_reported_and_the_passed_slots_are_skipped() {
     // A long watchdog, so the skipped slot does not also fire it.
@@ -67,7 +71,7 @@ fn an_overrun_is_reported_and_the_passed_slots_are_skipped() {
     let (server, robot) = start_live(&config, &controller);
     // Tick 10 (due 0.50 s, deadline 0.55 s) finishes at 0.57 s: tick 11 (0.55 s) has passed.
     let mut clock = BusClock::new(&server).lag(0.5, 0.07);
-    let mut log: Vec<TickLog> = Vec::new();
+    let mut log: Vec<TickRecord> = Vec::new();
     let report = run(&mut controller, robot, &mut clock, 1.0, &mut log);
 
     assert_eq!(report.outcome, RunOutcome::Completed);
@@ -78,7 +82,7 @@ fn an_overrun_is_reported_and_the_passed_slots_are_skipped() {
     let ticks: Vec<u64> = log.iter().map(|record| record.tick).collect();
     let expected: Vec<u64> = (0..=10).chain(12..20).collect();
     assert_eq!(ticks, expected);
-    assert_eq!(clock.wakes_s[10..13], [0.5, 0.6, 0.65]);
+    assert_eq!(clock.wakes_s[10..13], [grid(10), grid(12), grid(13)]);
     assert!((log[10].overrun_s - 0.02).abs() < 1e-9);
     assert_eq!(report.ticks_run, 19);
     assert!(report.shutdown.all_confirmed());
@@ -87,15 +91,15 @@ fn an_overrun_is_reported_and_the_passed_slots_are_skipped() {
 /// Stops the run after `limit` records, as a Ctrl-C flag would.
 struct StopAfter {
     limit: usize,
-    records: Vec<TickLog>,
+    records: Vec<TickRecord>,
 }
 
-impl LogSink for StopAfter {
-    fn record(&mut self, log: &TickLog) {
+impl Sink for StopAfter {
+    type Error = std::convert::Infallible;
+
+    fn record(&mut self, log: &TickRecord) -> Result<bool, Self::Error> {
         self.records.push(log.clone());
-    }
-    fn stop_requested(&self) -> bool {
-        self.records.len() >= self.limit
+        Ok(self.records.len() < self.limit)
     }
 }
 

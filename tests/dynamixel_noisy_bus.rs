@@ -17,9 +17,10 @@ mod dynamixel_support;
 
 use std::collections::BTreeMap;
 
+use aquamilr_control::TickRecord;
 use aquamilr_control::dynamixel::{
     DynamixelError, DynamixelRobot, FaultCause, HardwareFault, NOISY_BUS_ADVICE, ReplyTally, RobotConfig,
-    RunOutcome, RunReport, StartMode, TickLog, run, scan_bus,
+    RunOutcome, RunReport, StartMode, run, scan_bus,
 };
 use aquamilr_servo_bus::{
     Frame, InstructionParser, LineNoise, PtyServer, VirtualBus, address, hardware_error, instruction,
@@ -76,7 +77,7 @@ fn five_percent_corrupt_replies_start_and_run_to_completion() {
     assert!(spoiled_at_start_up.values().sum::<u64>() >= 3, "{spoiled_at_start_up:?}");
     assert_eq!(corrupt_by_id(robot.start_up_replies()), spoiled_at_start_up);
 
-    let mut log: Vec<TickLog> = Vec::new();
+    let mut log: Vec<TickRecord> = Vec::new();
     let report = run(&mut controller, robot, &mut BusClock::new(&server), 6.0, &mut log);
     assert_eq!(report.outcome, RunOutcome::Completed);
     assert_eq!(report.ticks_run, 120);
@@ -247,7 +248,7 @@ fn torque_on_is_confirmed_by_reading_back_never_written_again_for_a_lost_acknowl
 fn run_on_noise(config: &RobotConfig, spoiled_fraction: f64, noisy_from_s: f64) -> (PtyServer, RunReport) {
     let mut controller = controller(false);
     let (server, robot) = start_live(config, &controller);
-    let mut log: Vec<TickLog> = Vec::new();
+    let mut log: Vec<TickRecord> = Vec::new();
     let report = {
         let mut clock = BusClock::new(&server).at(noisy_from_s, move |bus| {
             bus.set_line_noise(LineNoise { spoiled_fraction, seed: 7 }).unwrap()

@@ -14,6 +14,7 @@ fn parse_error(text: &str) -> RobotConfigError {
 fn key_of(error: &RobotConfigError) -> &str {
     match error {
         RobotConfigError::Parse { key, .. } | RobotConfigError::OutOfRange { key, .. } => key,
+        RobotConfigError::Disagrees { key, .. } => key,
         RobotConfigError::DuplicateId { second, .. } => second,
     }
 }

@@ -6,9 +6,8 @@ use std::io::{Read, Write};
 use std::sync::atomic::{AtomicBool, AtomicI64, Ordering};
 use std::sync::{Arc, Mutex};
 
-use aquamilr_control::dynamixel::{
-    Clock, DynamixelBus, DynamixelRobot, RobotConfig, StartMode, bus_from_port,
-};
+use aquamilr_control::Clock;
+use aquamilr_control::dynamixel::{DynamixelBus, DynamixelRobot, RobotConfig, StartMode, bus_from_port};
 use aquamilr_control::{Controller, ControllerConfig, FeedbackParams};
 use aquamilr_servo_bus::{
     AxisModel, ControlTable, PtyOptions, PtyServer, ServeClock, VirtualBus, address, serve_stream,

@@ -10,7 +10,8 @@ mod dynamixel_support;
 
 use std::sync::atomic::Ordering;
 
-use aquamilr_control::dynamixel::{DynamixelRobot, RobotConfig, RunOutcome, StartMode, TickLog, run};
+use aquamilr_control::TickRecord;
+use aquamilr_control::dynamixel::{DynamixelRobot, RobotConfig, RunOutcome, StartMode, run};
 use aquamilr_servo_bus::VirtualBus;
 use dynamixel_support::{BusClock, controller, inject_load_axes, serve, torque_on_ids};
 
@@ -27,7 +28,7 @@ fn a_load_above_0_3_t_raises_g_to_1_2_for_ten_ticks() {
     let mut clock = BusClock::new(&server)
         .at(1.0, move |_| raise.store(350, Ordering::Relaxed))
         .at(1.05, move |_| clear.store(0, Ordering::Relaxed));
-    let mut log: Vec<TickLog> = Vec::new();
+    let mut log: Vec<TickRecord> = Vec::new();
     let report = run(&mut controller, robot, &mut clock, 2.0, &mut log);
 
     assert_eq!(report.outcome, RunOutcome::Completed);

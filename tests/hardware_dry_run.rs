@@ -67,13 +67,15 @@ fn a_dry_run_never_enables_torque_and_logs_every_tick() {
 
     let (header, rows) = csv_rows(&dir.path().join("log/trajectory.csv"));
     let mut expected = aquamilr_io::trajectory::header();
-    expected.extend(["overrun_s".to_string(), "missed_reads".to_string()]);
+    expected.extend(aquamilr_io::trajectory::ROBOT_COLUMNS.map(String::from));
     assert_eq!(header, expected);
     assert_eq!(rows.len(), 20);
     let column = |name: &str| header.iter().position(|column| column == name).unwrap();
     for (k, row) in rows.iter().enumerate() {
         assert_eq!(row.len(), header.len());
-        assert_eq!(row[column("t_s")].parse::<f64>().unwrap(), k as f64 / 20.0);
+        // The simulator's tick time (one schedule for both): k * (1 / rate_hz).
+        let schedule = aquamilr_control::Schedule { rate_hz: 20.0, duration_s: 1.0 };
+        assert_eq!(row[column("t_s")].parse::<f64>().unwrap(), schedule.time_s(k as u64));
         for unmeasured in
             ["head_x_m", "head_y_m", "heading_rad", "contact_force_n", "seg3_x_m", "post_forces"]
         {

@@ -39,7 +39,7 @@ fn the_robot_workflow_runs_on_the_simulated_robot() {
     let mut travel_mm = 0.0_f64;
     for (k, row) in rows.iter().enumerate() {
         let t_s = value(row, "t_s");
-        assert_eq!(t_s, k as f64 / 20.0);
+        assert_eq!(t_s, aquamilr_control::Schedule { rate_hz: 20.0, duration_s: 2.0 }.time_s(k as u64));
         // Eq. 1 at joint 2: A sin(2 pi xi 2/5 - 2 pi omega t).
         let phase = std::f64::consts::TAU * (0.6 * 2.0 / 5.0 - 0.05 * t_s);
         assert!((value(row, "alpha_suggested_deg_2") - 55.0 * phase.sin()).abs() < 1e-9);

@@ -28,14 +28,17 @@
 use std::cell::RefCell;
 use std::rc::Rc;
 
+use aquamilr_control::dynamixel::slots::joint_side;
 use aquamilr_control::dynamixel::{
-    CableServo, Clock, DynamixelRobot, FaultCause, LogSink, RobotConfig, RunOutcome, RunReport, SERVO_COUNT,
-    StartMode, TickLog, bus_from_port, joint_angle_rad, run, tick_length_m,
+    CableServo, DynamixelRobot, FaultCause, RobotConfig, RunOutcome, RunReport, SERVO_COUNT, StartMode,
+    bus_from_port, joint_angle_rad, run, tick_length_m,
 };
+use aquamilr_control::{Clock, Sink, TickRecord};
 use aquamilr_control::{Controller, JOINT_COUNT, Side};
+use aquamilr_io::trajectory::{CsvSink, Layout};
 use aquamilr_servo_bus::{PtyOptions, PtyServer, address, hardware_error};
-use aquamilr_sim::{Model, Scenario, TickRecord, run_trial};
-use aquamilr_sim_bus::{SimBridge, SimSnapshot, advance_settled, joint_side};
+use aquamilr_sim::{Model, Scenario, run_trial};
+use aquamilr_sim_bus::{SimBridge, SimSnapshot, advance_settled};
 
 /// Goal Position ticks of the last command, per ID: what the server must have applied before
 /// bus time may move on.
@@ -83,13 +86,15 @@ impl Clock for SimClock<'_> {
 
 /// Keeps every tick's log and tells the clock which Goal Positions it sent.
 struct Recorder {
-    log: Vec<TickLog>,
+    log: Vec<TickRecord>,
     servos: [CableServo; SERVO_COUNT],
     sent: Sent,
 }
 
-impl LogSink for Recorder {
-    fn record(&mut self, log: &TickLog) {
+impl Sink for Recorder {
+    type Error = std::convert::Infallible;
+
+    fn record(&mut self, log: &TickRecord) -> Result<bool, Self::Error> {
         self.log.push(log.clone());
         let ticks = (0..SERVO_COUNT)
             .map(|slot| {
@@ -99,6 +104,7 @@ impl LogSink for Recorder {
             })
             .collect();
         *self.sent.borrow_mut() = Some(ticks);
+        Ok(true)
     }
 }
 
@@ -129,7 +135,7 @@ fn robot() -> RobotConfig {
 
 /// A robot run through the bus, the simulation at every tick, and the simulator's own trial.
 struct Runs {
-    log: Vec<TickLog>,
+    log: Vec<TickRecord>,
     snapshots: Vec<SimSnapshot>,
     simulated: Vec<TickRecord>,
 }
@@ -137,7 +143,7 @@ struct Runs {
 /// What driving the simulated robot through the bus gave.
 struct Driven {
     report: RunReport,
-    log: Vec<TickLog>,
+    log: Vec<TickRecord>,
     snapshots: Vec<SimSnapshot>,
     /// IDs the virtual servos say still have torque on, after the run.
     torque_on: Vec<u8>,
@@ -247,7 +253,7 @@ fn assert_log_is_the_simulation(runs: &Runs, model: &Model) {
 fn assert_log_follows_the_simulator(runs: &Runs, model: &Model) {
     let geometry = model.geometry;
     let first_contact =
-        runs.simulated.iter().position(|tick| tick.contact_force_n > 0.0).unwrap_or(usize::MAX);
+        runs.simulated.iter().position(|tick| tick.body().contact_force_n > 0.0).unwrap_or(usize::MAX);
     assert!(
         first_contact >= 20,
         "a second of swimming to compare before the first contact (tick {first_contact})"
@@ -278,7 +284,12 @@ fn assert_log_follows_the_simulator(runs: &Runs, model: &Model) {
 /// The robot log's bytes, pinned (SipHash-1-3, keys 0, 0) like the simulator's outputs in
 /// `outputs_pinned.rs`: the refactoring of the loop, the tick record and the CSV writer must
 /// not move them. `AQUAMILR_PRINT_PINS=1` prints the value instead of checking it.
-fn pin_robot_log(name: &str, log: &[TickLog], pinned: &str) {
+///
+/// Re-pinned once, deliberately, when the robot's loop took the simulator's tick time
+/// `k * (1 / rate_hz)` in place of `k / rate_hz` (one schedule for both): against the log of
+/// the loop before, only `t_s` (by at most 8.9e-16 s) and `alpha_suggested_deg_*` (the gait at
+/// that time, by at most 2.9e-14 deg) moved; every goal, cable, load and count is the same.
+fn pin_robot_log(name: &str, log: &[TickRecord], pinned: &str) {
     use std::hash::Hasher;
     let bytes = robot_log_csv(log);
     let mut hasher = siphasher::sip::SipHasher13::new_with_keys(0, 0);
@@ -291,40 +302,13 @@ fn pin_robot_log(name: &str, log: &[TickLog], pinned: &str) {
     assert_eq!(found, pinned, "{name} changed");
 }
 
-/// The robot log as `hardware run` writes it (a copy of its writer at the time of pinning).
-fn robot_log_csv(log: &[TickLog]) -> Vec<u8> {
-    use std::collections::BTreeMap;
-    let mut columns = aquamilr_io::trajectory::header();
-    columns.extend(["overrun_s", "missed_reads"].map(String::from));
-    let mut writer = csv::Writer::from_writer(Vec::new());
-    writer.write_record(&columns).unwrap();
-    for log in log {
-        let mut values = BTreeMap::new();
-        values.insert("t_s".to_string(), log.t_s);
-        for joint in 0..JOINT_COUNT {
-            let number = joint + 1;
-            values
-                .insert(format!("alpha_suggested_deg_{number}"), log.alpha_suggested_rad[joint].to_degrees());
-            values.insert(format!("alpha_deg_{number}"), log.alpha_rad[joint].to_degrees());
-            values.insert(format!("g_{number}"), log.g[joint]);
-            values.insert(format!("g_held_{number}"), if log.g_held[joint] { 1.0 } else { 0.0 });
-            for side in Side::BOTH {
-                let name = side.name();
-                values.insert(format!("torque_{name}_nm_{number}"), *log.shaft_torque_nm[joint].get(side));
-                values.insert(format!("goal_{name}_mm_{number}"), log.goal_m[joint].get(side) * 1e3);
-                values.insert(format!("cable_{name}_mm_{number}"), log.cable_m[joint].get(side) * 1e3);
-                values.insert(format!("load_{name}_{number}"), *log.load[joint].get(side));
-            }
-        }
-        values.insert("overrun_s".to_string(), log.overrun_s);
-        let missed = log.missed_reads.iter().flat_map(|pair| [pair.left, pair.right]).max().unwrap_or(0);
-        values.insert("missed_reads".to_string(), f64::from(missed));
-        values.retain(|_, value| !value.is_nan());
-        let row =
-            columns.iter().map(|column| values.get(column.as_str()).map(f64::to_string).unwrap_or_default());
-        writer.write_record(row).unwrap();
+/// The robot log as `hardware run` writes it: the one tick-record writer, robot layout.
+fn robot_log_csv(log: &[TickRecord]) -> Vec<u8> {
+    let mut csv = CsvSink::new(Vec::new(), Layout::RobotLog, false).unwrap();
+    for tick in log {
+        csv.write(tick).unwrap();
     }
-    writer.into_inner().unwrap()
+    csv.into_inner().unwrap()
 }
 
 #[test]
@@ -334,7 +318,7 @@ fn a_robot_log_through_the_bus_is_the_simulation() {
     assert_eq!(runs.log.len(), 100);
     assert_log_is_the_simulation(&runs, &model);
     assert_log_follows_the_simulator(&runs, &model);
-    pin_robot_log("robot log, regular lattice, seed 1", &runs.log, "68150435d2eed26e");
+    pin_robot_log("robot log, regular lattice, seed 1", &runs.log, "21af53d8bcb1b736");
 }
 
 #[test]
@@ -344,7 +328,7 @@ fn the_feedback_controller_reads_simulated_loads_through_present_load() {
     assert_log_is_the_simulation(&runs, &model);
     assert_log_follows_the_simulator(&runs, &model);
     let first_contact =
-        runs.simulated.iter().position(|tick| tick.contact_force_n > 0.0).unwrap_or(usize::MAX);
+        runs.simulated.iter().position(|tick| tick.body().contact_force_n > 0.0).unwrap_or(usize::MAX);
     let raised = runs.log.iter().take(first_contact).filter(|row| row.g.iter().any(|&g| g > 1.0)).count();
     assert!(raised > 0, "loads read through Present Load crossed eq. 4's thresholds before any contact");
 }

@@ -55,8 +55,8 @@ fn at_g_0_and_0_05_hz_the_servos_carry_tens_of_millinewton_metres() {
 fn present_pwm_runs_high_near_the_speed_limit_while_present_load_stays_low() {
     let ticks = open_water(serde_json::json!({"gait": {"temporal_freq_hz": 0.15}}), 40.0);
     let settled = &ticks[ticks.len() / 2..];
-    let pwm = largest(settled, |t| servo_max(&t.present_pwm));
-    let load = largest(settled, |t| servo_max(&t.present_load));
+    let pwm = largest(settled, |t| servo_max(&t.body().present_pwm));
+    let load = largest(settled, |t| servo_max(&t.body().present_load));
     assert!(pwm > 0.99, "Present PWM peaks at {pwm}: the drive runs flat out");
     assert!(load < 0.1, "Present Load peaks at {load}: the output carries little");
 }

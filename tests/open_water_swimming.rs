@@ -9,10 +9,10 @@ mod support;
 use aquamilr_sim::{Model, Scenario, TickRecord, place, run_trial};
 
 fn centroid(tick: &TickRecord) -> [f64; 2] {
-    let n = tick.segments.len() as f64;
+    let n = tick.body().segments.len() as f64;
     [
-        tick.segments.iter().map(|p| p.x_m).sum::<f64>() / n,
-        tick.segments.iter().map(|p| p.y_m).sum::<f64>() / n,
+        tick.body().segments.iter().map(|p| p.x_m).sum::<f64>() / n,
+        tick.body().segments.iter().map(|p| p.y_m).sum::<f64>() / n,
     ]
 }
 
@@ -47,7 +47,7 @@ fn an_undulating_body_swims_head_first() {
         let (_, ticks) = swim(serde_json::json!({"compliance": {"g": g}}), 60.0);
         let (first, last) = (&ticks[0], ticks.last().unwrap());
         // The body's axis at the start: from the tail's centre to the head's.
-        let (head, tail) = (first.segments[0], first.segments[5]);
+        let (head, tail) = (first.body().segments[0], first.body().segments[5]);
         let axis = [head.x_m - tail.x_m, head.y_m - tail.y_m];
         let norm = axis[0].hypot(axis[1]);
         let (c0, c1) = (centroid(first), centroid(last));
@@ -67,7 +67,7 @@ fn in_vacuum_the_centre_of_mass_stays_put() {
     let centre = |tick: &TickRecord| {
         let total: f64 = model.segments.iter().map(|s| s.mass_kg).sum();
         let mut c = [0.0; 2];
-        for (pose, segment) in tick.segments.iter().zip(&model.segments) {
+        for (pose, segment) in tick.body().segments.iter().zip(&model.segments) {
             c[0] += segment.mass_kg * pose.x_m / total;
             c[1] += segment.mass_kg * pose.y_m / total;
         }
@@ -92,12 +92,12 @@ fn the_body_starts_where_it_was_placed() {
         let mut limited = model.scenario.clone();
         limited.trial.max_time_s = 0.1;
         run_trial(&Model::new(&limited).unwrap(), seed, &mut ticks).unwrap();
-        for (planned, at) in start.poses.iter().zip(&ticks[0].segments) {
+        for (planned, at) in start.poses.iter().zip(&ticks[0].body().segments) {
             let turn = (planned.heading_rad - at.heading_rad).sin().abs();
             assert!(planned.distance_m(at) < 1e-12 && turn < 1e-12, "seed {seed}: {planned:?} vs {at:?}");
         }
         // One control period later it has barely moved.
-        for (planned, at) in start.poses.iter().zip(&ticks[1].segments) {
+        for (planned, at) in start.poses.iter().zip(&ticks[1].body().segments) {
             assert!(
                 planned.distance_m(at) < 0.01,
                 "seed {seed}: moved {} m in 50 ms",
@@ -112,7 +112,7 @@ fn twice_the_body_mass_of_added_mass_stays_stable() {
     // Coefficient 2 puts 2.4 kg of sideways added mass on a 1.2 kg body.
     let (_, ticks) = swim(serde_json::json!({"fluid": {"added_mass_lateral": 2.0}}), 60.0);
     let last = ticks.last().unwrap();
-    assert!(last.segments.iter().all(|p| p.x_m.is_finite() && p.y_m.is_finite()));
+    assert!(last.body().segments.iter().all(|p| p.x_m.is_finite() && p.y_m.is_finite()));
     let (first, last) = (centroid(&ticks[0]), centroid(last));
     let moved = (last[0] - first[0]).hypot(last[1] - first[1]);
     assert!(moved > 0.05 && moved < 2.0, "swims a sane distance: {moved} m");

@@ -95,7 +95,7 @@ struct JournalSink<'a> {
 impl TrialSink for JournalSink<'_> {
     fn finished(&self, record: &TrialRecord, trajectory: Option<&[TickRecord]>) -> Result<(), String> {
         self.journal.append(record, trajectory).map_err(|e| e.to_string())?;
-        self.progress.finished(&record.outcome);
+        self.progress.finished(record.outcome.name());
         self.new.lock().expect("records lock").push(record.clone());
         Ok(())
     }
@@ -108,7 +108,7 @@ pub fn execute(plan: &Plan, out: &Path, jobs: usize) -> anyhow::Result<Execution
     let (journal, done) = Journal::open(out, plan).map_err(|e| UsageError(e.into()))?;
     let before = if done.is_empty() { SweepCost::default() } else { recorded_cost(out) };
     let total = plan.pairs().len();
-    let outcomes: Vec<String> = done.iter().map(|r| r.outcome.clone()).collect();
+    let outcomes: Vec<String> = done.iter().map(|r| r.outcome.name().to_string()).collect();
     let progress = Progress::new(&plan.definition.name, total, &outcomes);
     let finished: BTreeSet<(usize, usize)> = done.iter().map(|r| (r.configuration, r.trial)).collect();
     let sink = JournalSink { journal, progress: &progress, new: Mutex::new(Vec::new()) };

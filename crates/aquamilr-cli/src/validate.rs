@@ -151,19 +151,9 @@ pub fn run(args: ValidateArgs) -> anyhow::Result<()> {
         return Err(usage("--trials 0 is out of range: allowed >= 1".into()));
     }
     let scenario = &loaded.scenario;
-    if (scenario.control.rate_hz - robot.rate_hz).abs() > 1e-9 {
-        return Err(usage(format!(
-            "the scenario's control.rate_hz = {} but the robot file's rate_hz = {}: make them equal",
-            scenario.control.rate_hz, robot.rate_hz
-        )));
-    }
-    if (scenario.servo.pulley_radius_mm - robot.pulley_radius_mm).abs() > 1e-9 {
-        return Err(usage(format!(
-            "the scenario's servo.pulley_radius_mm = {} but the robot file's pulley_radius_mm = {}: \
-             the simulated pulleys must be the robot's; make them equal",
-            scenario.servo.pulley_radius_mm, robot.pulley_radius_mm
-        )));
-    }
+    robot
+        .check_scenario(scenario.servo.pulley_radius_mm, scenario.control.rate_hz)
+        .map_err(|error| usage(format!("robot file {robot_name}: {error}")))?;
 
     let seeds = args.seed..args.seed + args.trials;
     let mut trials = Trials { model, results: Vec::new(), ticks: Vec::new() };
@@ -281,7 +271,8 @@ fn cable_speed(trials: &Trials, robot: &RobotConfig) -> Check {
             for side in Side::BOTH {
                 let reel_in_m_s = (before.goal_m[joint].get(side) - after.goal_m[joint].get(side)) / dt_s;
                 any_m_s = any_m_s.max(reel_in_m_s);
-                if *before.tension_n[joint].get(side) > PULLING_TENSION_N && reel_in_m_s > pulling_m_s {
+                if *before.body().tension_n[joint].get(side) > PULLING_TENSION_N && reel_in_m_s > pulling_m_s
+                {
                     pulling_m_s = reel_in_m_s;
                     pulling_at = joint_side_name(joint, side);
                 }

@@ -1,6 +1,8 @@
 //! Exact cable geometry of one joint (paper, eq. 2) and its inverse: cable length <-> the
 //! joint-angle bound that length imposes.
 
+use serde::{Deserialize, Serialize};
+
 /// Which cable of a joint. The left cable lies on the body's left; it lengthens as alpha grows.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Side {
@@ -23,8 +25,10 @@ impl Side {
     }
 }
 
-/// A value for each cable of a joint.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+/// A value for each cable of a joint. In files it is `{"left": .., "right": ..}`, either key
+/// defaulted if missing, no other key allowed.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default, bound(deserialize = "T: Deserialize<'de> + Default"))]
 pub struct CablePair<T> {
     /// The left cable's value.
     pub left: T,

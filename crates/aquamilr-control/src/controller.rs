@@ -1,9 +1,9 @@
 //! The whole controller: gait, compliance policy and (optionally) torque feedback, one tick at
 //! a time, with the goal clamp the robot applies.
 
-use crate::actuator::{CableActuator, CableGoals, RobotReading};
+use crate::actuator::{CableGoals, RobotReading};
 use crate::cable::{CablePair, Side};
-use crate::error::ControlError;
+use crate::error::{ControlError, check};
 use crate::feedback::{FeedbackParams, TorqueFeedback};
 use crate::gait::{JOINT_COUNT, Serpenoid};
 use crate::policy::CompliancePolicy;
@@ -62,14 +62,6 @@ pub struct Controller {
     goal_range_m: CablePair<(f64, f64)>,
 }
 
-fn check(field: &'static str, value: f64, ok: bool, allowed: impl Into<String>) -> Result<(), ControlError> {
-    if ok && value.is_finite() {
-        Ok(())
-    } else {
-        Err(ControlError::OutOfRange { field, value, allowed: allowed.into() })
-    }
-}
-
 impl Controller {
     /// Builds a controller, refusing parameters its math does not support.
     pub fn new(config: ControllerConfig) -> Result<Self, ControlError> {
@@ -108,17 +100,7 @@ impl Controller {
             check("g", g, g >= 0.0, ">= 0")?;
         }
         if let Some(feedback) = &config.feedback {
-            let mut previous = 0.0;
-            for &threshold in &feedback.thresholds {
-                check(
-                    "thresholds",
-                    threshold,
-                    threshold > previous && threshold <= 1.0,
-                    "ascending, each in (0, 1] of stall torque",
-                )?;
-                previous = threshold;
-            }
-            check("step", feedback.step, feedback.step >= 0.0, ">= 0")?;
+            feedback.check()?;
         }
         let range = config.joint_range_rad;
         let goal_range_m = CablePair {
@@ -161,14 +143,6 @@ impl Controller {
             })
         });
         Tick { t_s, alpha_suggested_rad, g, g_held, goals_m }
-    }
-
-    /// One control tick on a robot: read the servos, decide, command. Returns the decision.
-    pub fn step<A: CableActuator>(&mut self, actuator: &mut A, t_s: f64) -> Result<Tick, A::Error> {
-        let reading = actuator.read()?;
-        let tick = self.tick(t_s, &reading);
-        actuator.command(&tick.goals_m)?;
-        Ok(tick)
     }
 }
 
@@ -231,38 +205,13 @@ mod tests {
         let mut config = ControllerConfig { joint_range_rad: 85f64.to_radians(), ..Default::default() };
         assert!(matches!(
             Controller::new(config.clone()),
-            Err(ControlError::OutOfRange { field: "joint_range_rad", .. })
+            Err(ControlError::OutOfRange { field, .. }) if field == "joint_range_rad"
         ));
         config.joint_range_rad = 80f64.to_radians();
         config.gait.amplitude_rad = 81f64.to_radians();
         assert!(matches!(
             Controller::new(config),
-            Err(ControlError::OutOfRange { field: "amplitude_rad", .. })
+            Err(ControlError::OutOfRange { field, .. }) if field == "amplitude_rad"
         ));
-    }
-
-    #[test]
-    fn step_reads_then_commands() {
-        struct Recorder {
-            log: Vec<&'static str>,
-            goals: Option<CableGoals>,
-        }
-        impl CableActuator for Recorder {
-            type Error = ();
-            fn read(&mut self) -> Result<RobotReading, ()> {
-                self.log.push("read");
-                Ok(idle())
-            }
-            fn command(&mut self, goals_m: &CableGoals) -> Result<(), ()> {
-                self.log.push("command");
-                self.goals = Some(*goals_m);
-                Ok(())
-            }
-        }
-        let mut robot = Recorder { log: vec![], goals: None };
-        let mut c = Controller::new(ControllerConfig::default()).unwrap();
-        let tick = c.step(&mut robot, 1.0).unwrap();
-        assert_eq!(robot.log, ["read", "command"]);
-        assert_eq!(robot.goals, Some(tick.goals_m));
     }
 }

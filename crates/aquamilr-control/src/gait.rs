@@ -5,6 +5,9 @@ use std::f64::consts::TAU;
 /// Number of bending joints on AquaMILR (N in eq. 1). Joint i = 1..=5 joins segment i-1 to i.
 pub const JOINT_COUNT: usize = 5;
 
+/// Body segments: one more than the joints (segment 0 is the head).
+pub const SEGMENT_COUNT: usize = JOINT_COUNT + 1;
+
 /// The serpenoid template `alpha_i(t) = A sin(2 pi xi i / N - 2 pi omega t)`.
 ///
 /// The phase grows with the joint index and falls with time, so the wave travels from the head

@@ -420,7 +420,7 @@ pub fn trials_csv(plan: &Plan, records: &[TrialRecord]) -> Vec<u8> {
             row.extend([
                 r.trial.to_string(),
                 r.seed.to_string(),
-                r.outcome.clone(),
+                r.outcome.name().to_string(),
                 r.distance_m.to_string(),
                 r.duration_s.to_string(),
                 r.mean_speed_m_s.to_string(),

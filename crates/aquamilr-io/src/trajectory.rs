@@ -1,89 +1,180 @@
-//! `trajectory.csv`: one row per control tick, angles in degrees, cable lengths in mm.
+//! The one CSV of tick records: `trajectory.csv` of a simulated trial and the robot's log of
+//! `hardware run`, written by one writer ([`CsvSink`]) from one column definition
+//! ([`columns`]). Angles are in degrees, cable lengths in mm, torques in N m; a quantity the
+//! record does not carry (the body on the robot, a joint angle neither cable bounds) leaves its
+//! cell empty, so both files have the same columns where they share them.
 
-use aquamilr_control::JOINT_COUNT;
-use aquamilr_sim::scenario::SEGMENT_COUNT;
-use aquamilr_sim::{PostForce, TickRecord};
+use std::io::Write;
 
-/// Per-joint columns, in order; each is suffixed with the joint number 1..=5.
-pub const JOINT_COLUMNS: [&str; 15] = [
-    "alpha_suggested_deg",
-    "alpha_deg",
-    "torque_left_nm",
-    "torque_right_nm",
-    "g",
-    "goal_left_mm",
-    "goal_right_mm",
-    "cable_left_mm",
-    "cable_right_mm",
-    "load_left",
-    "load_right",
-    "tension_left_n",
-    "tension_right_n",
-    "pwm_left",
-    "pwm_right",
-];
-
+use aquamilr_control::{CablePair, JOINT_COUNT, SEGMENT_COUNT, Side, Sink, TickRecord};
+use aquamilr_sim::{BodyRecord, PostForce};
 /// Per-segment pose columns, in order; each is prefixed with `seg<k>_`, k = 0 (head) ..= 5.
 pub const SEGMENT_COLUMNS: [&str; 3] = ["x_m", "y_m", "heading_rad"];
 
-/// The last column: the posts pressed this tick, `post:force_n` pairs joined by `;`, sorted by
-/// post index (the index into the scenario's post list), e.g. `17:2.5;23:0.41`; empty when no
-/// post is touched.
+/// The last column of a trajectory: the posts pressed this tick, `post:force_n` pairs joined by
+/// `;`, sorted by post index (the index into the scenario's post list), e.g. `17:2.5;23:0.41`;
+/// empty when no post is touched.
 pub const POST_FORCES_COLUMN: &str = "post_forces";
+
+/// Columns the robot's log adds after the trajectory's: how late the tick finished (s) and the
+/// most consecutive reads any servo had missed.
+pub const ROBOT_COLUMNS: [&str; 2] = ["overrun_s", "missed_reads"];
 
 /// The name of segment `segment`'s pose column `column` (one of [`SEGMENT_COLUMNS`]).
 pub fn segment_column(segment: usize, column: &str) -> String {
     format!("seg{segment}_{column}")
 }
 
-/// The header: `t_s, head_x_m, head_y_m, heading_rad`, the joint columns of joints 1..=5,
-/// `contact_force_n`; then (appended later, so older readers keep their positions) every
-/// segment's pose `seg0_x_m, seg0_y_m, seg0_heading_rad, ..., seg5_heading_rad`, the hold
-/// flags `g_held_1..g_held_5` (1 while eq. 4 holds the joint's G raised, else 0) and
-/// `post_forces`.
-pub fn header() -> Vec<String> {
-    let mut columns: Vec<String> = ["t_s", "head_x_m", "head_y_m", "heading_rad"].map(String::from).to_vec();
-    for joint in 1..=JOINT_COUNT {
-        columns.extend(JOINT_COLUMNS.iter().map(|name| format!("{name}_{joint}")));
+/// Which file: the simulator's trajectory, or the robot's log (the trajectory's columns, then
+/// [`ROBOT_COLUMNS`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Layout {
+    /// `trajectory.csv` of a trial.
+    Trajectory,
+    /// The `trajectory.csv` of a `hardware run` log.
+    RobotLog,
+}
+
+/// What one cell holds.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Cell {
+    /// A number, printed in Rust's shortest round-trip form (so the same tick gives the same
+    /// bytes); a NaN prints as an empty cell.
+    Number(f64),
+    /// Text as is.
+    Text(String),
+    /// Nothing: the record does not carry the quantity.
+    Empty,
+}
+
+impl Cell {
+    fn text(&self) -> String {
+        match self {
+            Cell::Number(value) if value.is_nan() => String::new(),
+            Cell::Number(value) => value.to_string(),
+            Cell::Text(text) => text.clone(),
+            Cell::Empty => String::new(),
+        }
     }
-    columns.push("contact_force_n".into());
-    for segment in 0..SEGMENT_COUNT {
-        columns.extend(SEGMENT_COLUMNS.iter().map(|name| segment_column(segment, name)));
+}
+
+type Value = Box<dyn Fn(&TickRecord) -> Cell + Send + Sync>;
+
+/// One column: its name and how a record fills it.
+pub struct Column {
+    /// The header cell.
+    pub name: String,
+    value: Value,
+}
+
+impl Column {
+    fn new(name: impl Into<String>, value: impl Fn(&TickRecord) -> Cell + Send + Sync + 'static) -> Self {
+        Self { name: name.into(), value: Box::new(value) }
     }
-    columns.extend((1..=JOINT_COUNT).map(|joint| format!("g_held_{joint}")));
-    columns.push(POST_FORCES_COLUMN.into());
+
+    /// A number every record carries.
+    fn number(name: impl Into<String>, value: impl Fn(&TickRecord) -> f64 + Send + Sync + 'static) -> Self {
+        Self::new(name, move |tick| Cell::Number(value(tick)))
+    }
+
+    /// A number of the simulated body (empty on the robot).
+    fn body(name: impl Into<String>, value: impl Fn(&BodyRecord) -> f64 + Send + Sync + 'static) -> Self {
+        Self::new(name, move |tick| tick.body.as_ref().map_or(Cell::Empty, |body| Cell::Number(value(body))))
+    }
+
+    /// The cell of `tick`.
+    pub fn cell(&self, tick: &TickRecord) -> Cell {
+        (self.value)(tick)
+    }
+}
+
+fn side_of<T: Copy>(pairs: &[CablePair<T>; JOINT_COUNT], joint: usize, side: Side) -> T {
+    *pairs[joint].get(side)
+}
+
+/// The columns of `layout`, in order: `t_s, head_x_m, head_y_m, heading_rad`; for each joint
+/// 1..=5 `alpha_suggested_deg, alpha_deg, torque_left_nm, torque_right_nm, g, goal_left_mm,
+/// goal_right_mm, cable_left_mm, cable_right_mm, load_left, load_right, tension_left_n,
+/// tension_right_n, pwm_left, pwm_right` suffixed `_<joint>`; `contact_force_n`; then (appended later, so older readers
+/// keep their positions) every segment's pose `seg0_x_m, seg0_y_m, seg0_heading_rad, ...,
+/// seg5_heading_rad`, the hold flags `g_held_1..g_held_5` (1 while eq. 4 holds the joint's G
+/// raised, else 0) and [`POST_FORCES_COLUMN`]; for the robot's log, [`ROBOT_COLUMNS`] after.
+pub fn columns(layout: Layout) -> Vec<Column> {
+    let mut columns = vec![
+        Column::number("t_s", |tick| tick.t_s),
+        Column::body("head_x_m", |body| body.head.x_m),
+        Column::body("head_y_m", |body| body.head.y_m),
+        Column::body("heading_rad", |body| body.head.heading_rad),
+    ];
+    for j in 0..JOINT_COUNT {
+        let number = j + 1;
+        let name = |column: &str| format!("{column}_{number}");
+        columns.push(Column::number(name("alpha_suggested_deg"), move |t| {
+            t.alpha_suggested_rad[j].to_degrees()
+        }));
+        columns.push(Column::number(name("alpha_deg"), move |t| t.alpha_rad[j].to_degrees()));
+        for side in Side::BOTH {
+            columns.push(Column::number(format!("torque_{}_nm_{number}", side.name()), move |t| {
+                side_of(&t.shaft_torque_nm, j, side)
+            }));
+        }
+        columns.push(Column::number(name("g"), move |t| t.g[j]));
+        for side in Side::BOTH {
+            columns.push(Column::number(format!("goal_{}_mm_{number}", side.name()), move |t| {
+                side_of(&t.goal_m, j, side) * 1e3
+            }));
+        }
+        for side in Side::BOTH {
+            columns.push(Column::number(format!("cable_{}_mm_{number}", side.name()), move |t| {
+                side_of(&t.cable_m, j, side) * 1e3
+            }));
+        }
+        for side in Side::BOTH {
+            columns.push(Column::number(format!("load_{}_{number}", side.name()), move |t| {
+                side_of(&t.load, j, side)
+            }));
+        }
+        for side in Side::BOTH {
+            columns.push(Column::body(format!("tension_{}_n_{number}", side.name()), move |b| {
+                side_of(&b.tension_n, j, side)
+            }));
+        }
+        for side in Side::BOTH {
+            columns.push(Column::body(format!("pwm_{}_{number}", side.name()), move |b| {
+                side_of(&b.present_pwm, j, side)
+            }));
+        }
+    }
+    columns.push(Column::body("contact_force_n", |body| body.contact_force_n));
+    for k in 0..SEGMENT_COUNT {
+        columns.push(Column::body(segment_column(k, "x_m"), move |body| body.segments[k].x_m));
+        columns.push(Column::body(segment_column(k, "y_m"), move |body| body.segments[k].y_m));
+        columns
+            .push(Column::body(segment_column(k, "heading_rad"), move |body| body.segments[k].heading_rad));
+    }
+    for j in 0..JOINT_COUNT {
+        columns
+            .push(Column::number(format!("g_held_{}", j + 1), move |t| if t.g_held[j] { 1.0 } else { 0.0 }));
+    }
+    columns.push(Column::new(POST_FORCES_COLUMN, |tick| {
+        tick.body.as_ref().map_or(Cell::Empty, |body| Cell::Text(post_forces_text(&body.post_forces)))
+    }));
+    if layout == Layout::RobotLog {
+        columns.push(Column::number(ROBOT_COLUMNS[0], |tick| tick.overrun_s));
+        columns.push(Column::new(ROBOT_COLUMNS[1], |tick| {
+            tick.bus.as_ref().map_or(Cell::Empty, |bus| {
+                let missed =
+                    bus.missed_reads.iter().flat_map(|pair| [pair.left, pair.right]).max().unwrap_or(0);
+                Cell::Number(f64::from(missed))
+            })
+        }));
+    }
     columns
 }
 
-/// The numeric values of one tick in [`header`] order, every column but the last
-/// ([`POST_FORCES_COLUMN`], see [`post_forces_text`]).
-pub fn row(tick: &TickRecord) -> Vec<f64> {
-    let mut values = vec![tick.t_s, tick.head.x_m, tick.head.y_m, tick.head.heading_rad];
-    for j in 0..JOINT_COUNT {
-        values.extend([
-            tick.alpha_suggested_rad[j].to_degrees(),
-            tick.alpha_rad[j].to_degrees(),
-            tick.shaft_torque_nm[j].left,
-            tick.shaft_torque_nm[j].right,
-            tick.g[j],
-            tick.goal_m[j].left * 1e3,
-            tick.goal_m[j].right * 1e3,
-            tick.cable_m[j].left * 1e3,
-            tick.cable_m[j].right * 1e3,
-            tick.load[j].left,
-            tick.load[j].right,
-            tick.tension_n[j].left,
-            tick.tension_n[j].right,
-            tick.present_pwm[j].left,
-            tick.present_pwm[j].right,
-        ]);
-    }
-    values.push(tick.contact_force_n);
-    for pose in &tick.segments {
-        values.extend([pose.x_m, pose.y_m, pose.heading_rad]);
-    }
-    values.extend(tick.g_held.map(|held| if held { 1.0 } else { 0.0 }));
-    values
+/// The header of a trajectory (see [`columns`]).
+pub fn header() -> Vec<String> {
+    columns(Layout::Trajectory).into_iter().map(|column| column.name).collect()
 }
 
 /// The [`POST_FORCES_COLUMN`] cell of a tick.
@@ -105,17 +196,61 @@ pub fn parse_post_forces(text: &str) -> Result<Vec<PostForce>, String> {
         .collect()
 }
 
-/// The whole CSV in memory (numbers printed in Rust's shortest round-trip form, so the same
-/// trial gives the same bytes).
-pub fn to_csv(ticks: &[TickRecord]) -> Vec<u8> {
-    let mut writer = csv::Writer::from_writer(Vec::new());
-    writer.write_record(header()).expect("writing to memory cannot fail");
-    for tick in ticks {
-        let mut cells: Vec<String> = row(tick).iter().map(|v| v.to_string()).collect();
-        cells.push(post_forces_text(&tick.post_forces));
-        writer.write_record(cells).expect("writing to memory cannot fail");
+/// The one writer of tick records: a [`Sink`] that writes each tick as a CSV row of
+/// [`columns`] (the header first), and with `flush_each` flushes every row, so a crash keeps
+/// every tick before it.
+pub struct CsvSink<W: Write> {
+    writer: csv::Writer<W>,
+    columns: Vec<Column>,
+    flush_each: bool,
+    /// Rows written.
+    pub rows: u64,
+}
+
+impl<W: Write> CsvSink<W> {
+    /// Writes the header of `layout` to `out`.
+    pub fn new(out: W, layout: Layout, flush_each: bool) -> Result<Self, csv::Error> {
+        let columns = columns(layout);
+        let mut writer = csv::Writer::from_writer(out);
+        writer.write_record(columns.iter().map(|column| column.name.as_str()))?;
+        if flush_each {
+            writer.flush()?;
+        }
+        Ok(Self { writer, columns, flush_each, rows: 0 })
     }
-    writer.into_inner().expect("writing to memory cannot fail")
+
+    /// Writes one tick.
+    pub fn write(&mut self, tick: &TickRecord) -> Result<(), csv::Error> {
+        self.writer.write_record(self.columns.iter().map(|column| column.cell(tick).text()))?;
+        if self.flush_each {
+            self.writer.flush()?;
+        }
+        self.rows += 1;
+        Ok(())
+    }
+
+    /// Flushes and returns the output.
+    pub fn into_inner(self) -> Result<W, csv::Error> {
+        self.writer.into_inner().map_err(|error| csv::Error::from(error.into_error()))
+    }
+}
+
+impl<W: Write> Sink for CsvSink<W> {
+    type Error = csv::Error;
+
+    fn record(&mut self, tick: &TickRecord) -> Result<bool, csv::Error> {
+        self.write(tick).map(|()| true)
+    }
+}
+
+/// A whole trajectory in memory.
+pub fn to_csv(ticks: &[TickRecord]) -> Vec<u8> {
+    let mut sink =
+        CsvSink::new(Vec::new(), Layout::Trajectory, false).expect("writing to memory cannot fail");
+    for tick in ticks {
+        sink.write(tick).expect("writing to memory cannot fail");
+    }
+    sink.into_inner().expect("writing to memory cannot fail")
 }
 
 #[cfg(test)]
@@ -125,7 +260,7 @@ mod tests {
     #[test]
     fn header_has_every_column_once_with_the_new_ones_at_the_end() {
         let header = header();
-        let joint = JOINT_COLUMNS.len();
+        let joint = 15;
         assert_eq!(header.len(), 4 + joint * 5 + 1 + 3 * 6 + 5 + 1);
         assert_eq!(header[4], "alpha_suggested_deg_1");
         assert_eq!(header[4 + joint - 1], "pwm_right_1");

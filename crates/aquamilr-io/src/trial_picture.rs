@@ -34,7 +34,7 @@ pub fn trial_svg(
     let [width, height] = model.scenario.lattice.region_m;
     let (mut x0, mut x1, mut y0, mut y1) = (0.0f64, width, 0.0f64, height);
     for tick in ticks {
-        for pose in &tick.segments {
+        for pose in &tick.body().segments {
             x0 = x0.min(pose.x_m);
             x1 = x1.max(pose.x_m);
             y0 = y0.min(pose.y_m);
@@ -89,7 +89,7 @@ pub fn trial_svg(
             let shade = 0.35 + 0.65 * k as f64 / (outlines.len().max(2) - 1) as f64;
             let fill = RGBColor(230, 150, 60).mix(0.35 * shade);
             let edge = RGBColor(170, 90, 20).mix(shade);
-            for (index, pose) in tick.segments.iter().enumerate() {
+            for (index, pose) in tick.body().segments.iter().enumerate() {
                 // The simulator's hull, as it collides.
                 let outline: Vec<(f64, f64)> =
                     segment_hull(model, index).outline_m(pose, 8).iter().map(|&[x, y]| (x, y)).collect();
@@ -102,7 +102,7 @@ pub fn trial_svg(
                     .map_err(|e| draw_error(&e))?;
             }
         }
-        let path: Vec<(f64, f64)> = ticks.iter().map(|t| (t.head.x_m, t.head.y_m)).collect();
+        let path: Vec<(f64, f64)> = ticks.iter().map(|t| (t.body().head.x_m, t.body().head.y_m)).collect();
         chart
             .draw_series(std::iter::once(PathElement::new(path, BLUE.stroke_width(2))))
             .map_err(|e| draw_error(&e))?
@@ -111,7 +111,7 @@ pub fn trial_svg(
         if let (Some(first), Some(last)) = (ticks.first(), ticks.last()) {
             chart
                 .draw_series(std::iter::once(Circle::new(
-                    (first.head.x_m, first.head.y_m),
+                    (first.body().head.x_m, first.body().head.y_m),
                     5,
                     GREEN.filled(),
                 )))
@@ -119,7 +119,11 @@ pub fn trial_svg(
                 .label("start")
                 .legend(|(x, y)| Circle::new((x + 10, y), 5, GREEN.filled()));
             chart
-                .draw_series(std::iter::once(Circle::new((last.head.x_m, last.head.y_m), 5, RED.filled())))
+                .draw_series(std::iter::once(Circle::new(
+                    (last.body().head.x_m, last.body().head.y_m),
+                    5,
+                    RED.filled(),
+                )))
                 .map_err(|e| draw_error(&e))?
                 .label(format!("end ({})", result.outcome.name()))
                 .legend(|(x, y)| Circle::new((x + 10, y), 5, RED.filled()));

@@ -50,7 +50,7 @@ use aquamilr_sim::Model;
 
 pub use axis::SimAxis;
 pub use error::BridgeError;
-pub use pulleys::{cable_servos, joint_side, present_ticks};
+pub use pulleys::{cable_servos, present_ticks};
 pub use robot::{AxisCommand, AxisState, SharedRobot, SimSnapshot};
 
 /// One simulated robot and the ten virtual axes that are its servos.

@@ -1,13 +1,9 @@
 //! Ticks <-> cable length for the ten virtual axes, with the robot file's IDs, directions, zero
 //! offsets and pulley radius, through the backend's own [`CableServo`].
 
-use aquamilr_control::dynamixel::{CableServo, RobotConfig, SERVO_COUNT};
-use aquamilr_control::{CableGeometry, Side};
-
-/// The joint index and side of bus slot `slot` (joint 1 left, joint 1 right, ..., joint 5 right).
-pub fn joint_side(slot: usize) -> (usize, Side) {
-    (slot / 2, Side::BOTH[slot % 2])
-}
+use aquamilr_control::CableGeometry;
+use aquamilr_control::dynamixel::slots::{SERVO_COUNT, joint_side};
+use aquamilr_control::dynamixel::{CableServo, RobotConfig};
 
 /// One [`CableServo`] per bus slot, converting exactly as the backend does but with no clamp:
 /// the servo's side of the wire reports where its pulley is, whatever that is.

@@ -1,12 +1,13 @@
 //! The one simulated robot the ten virtual axes share: the world, the goal each axis last
 //! posted, and the stepping of the physics as bus time advances.
 
-use aquamilr_control::dynamixel::{CableServo, RobotConfig, SERVO_COUNT};
-use aquamilr_control::{CableGoals, CablePair, Controller, JOINT_COUNT, ServoReading};
-use aquamilr_sim::{Model, Pose2, World, place};
+use aquamilr_control::dynamixel::slots::{SERVO_COUNT, from_slots, joint_side};
+use aquamilr_control::dynamixel::{CableServo, RobotConfig};
+use aquamilr_control::{CableGoals, CablePair, JOINT_COUNT};
+use aquamilr_sim::{Model, Pose2, World, servo_reading, start_world};
 
 use crate::error::BridgeError;
-use crate::pulleys::{cable_servos, joint_side};
+use crate::pulleys::cable_servos;
 
 /// Slack on the step count, in steps, so that sums of float bus steps trip on time.
 const STEP_EPSILON: f64 = 1e-6;
@@ -89,21 +90,9 @@ impl SharedRobot {
     /// holding its pulley.
     pub fn new(model: Model, robot: &RobotConfig, seed: u64) -> Result<Self, BridgeError> {
         robot.validate()?;
-        let scenario_radius_mm = model.scenario.servo.pulley_radius_mm;
-        if (robot.pulley_radius_mm - scenario_radius_mm).abs() > 1e-9 {
-            return Err(BridgeError::Mismatch {
-                robot_key: "pulley_radius_mm",
-                robot_value: robot.pulley_radius_mm,
-                scenario_key: "servo.pulley_radius_mm",
-                scenario_value: scenario_radius_mm,
-            });
-        }
-        let start = place(&model, seed)?;
-        let mut controller = Controller::new(model.controller.clone())
-            .map_err(|error| aquamilr_sim::SimError::scenario("gait", error.to_string()))?;
-        let idle = [CablePair::<ServoReading>::default(); JOINT_COUNT];
-        let first_goals = controller.tick(0.0, &idle).goals_m;
-        let world = World::new(&model, &start.poses, &start.alpha_rad, &first_goals);
+        let scenario = &model.scenario;
+        robot.check_scenario(scenario.servo.pulley_radius_mm, scenario.control.rate_hz)?;
+        let world = start_world(&model, seed)?;
         let servos = cable_servos(robot, &model.geometry);
         let mut shared = Self {
             model,
@@ -147,47 +136,38 @@ impl SharedRobot {
         let reached_s = self.axis_time_s.iter().copied().fold(f64::INFINITY, f64::min);
         let due = (reached_s / self.model.dt_s() + STEP_EPSILON).floor() as u64;
         while self.steps < due {
-            let goals: CableGoals = std::array::from_fn(|joint| CablePair {
-                left: self.goal_m[2 * joint],
-                right: self.goal_m[2 * joint + 1],
-            });
+            let goals: CableGoals = from_slots(&self.goal_m);
             self.world.set_goals(&goals);
             self.world.step(&self.model);
             self.steps += 1;
         }
 
         let (joint, side) = joint_side(slot);
-        let cable = *self.world.cables()[joint].get(side);
-        let registers = *self.world.registers()[joint].get(side);
-        let stalled = registers.stall_time_s >= self.model.servo.overload_time_s;
+        let reading = servo_reading(&self.model, &self.world, joint, side);
+        let stalled =
+            self.world.registers()[joint].get(side).stall_time_s >= self.model.servo.overload_time_s;
         let overloaded = stalled && !self.overload_reported[slot];
         self.overload_reported[slot] = stalled;
-        let load_fraction = registers.reading(self.model.scenario.compliance.load_signal);
-        AxisState { length_m: cable.length_m, load_fraction, overloaded }
+        AxisState { length_m: reading.cable_length_m, load_fraction: reading.load_fraction, overloaded }
     }
 
     /// The robot now.
     pub fn snapshot(&self) -> SimSnapshot {
         let (cables, registers) = (self.world.cables(), self.world.registers());
-        let signal = self.model.scenario.compliance.load_signal;
-        let pair = |values: &[f64; SERVO_COUNT], joint: usize| CablePair {
-            left: values[2 * joint],
-            right: values[2 * joint + 1],
-        };
+        let model = &self.model;
         SimSnapshot {
             time_s: self.world.time_s(),
             head: self.world.segment_poses()[0],
             alpha_rad: self.world.joint_state().angle_rad,
-            goal_m: std::array::from_fn(|joint| pair(&self.goal_m, joint)),
+            goal_m: from_slots(&self.goal_m),
             cable_m: std::array::from_fn(|joint| cables[joint].map(|cable| cable.length_m)),
             shaft_torque_nm: std::array::from_fn(|joint| {
                 registers[joint].map(|r| r.shaft_torque_nm(&self.model.servo))
             }),
-            load: std::array::from_fn(|joint| registers[joint].map(|r| r.reading(signal))),
-            torque_enabled: std::array::from_fn(|joint| CablePair {
-                left: self.torque_enabled[2 * joint],
-                right: self.torque_enabled[2 * joint + 1],
+            load: std::array::from_fn(|joint| {
+                CablePair::from_fn(|side| servo_reading(model, &self.world, joint, side).load_fraction)
             }),
+            torque_enabled: from_slots(&self.torque_enabled),
         }
     }
 }

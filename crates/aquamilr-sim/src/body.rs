@@ -1,33 +1,10 @@
 //! Body kinematics: where the six segments are for a head pose and joint angles.
 
 use aquamilr_control::JOINT_COUNT;
-use serde::Serialize;
 
 use crate::scenario::SEGMENT_COUNT;
 
-/// A planar pose: position and heading (the direction the segment's head end points,
-/// counter-clockwise from +x).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
-pub struct Pose2 {
-    /// x, m.
-    pub x_m: f64,
-    /// y, m.
-    pub y_m: f64,
-    /// Heading, rad.
-    pub heading_rad: f64,
-}
-
-impl Pose2 {
-    /// Unit vector along the heading.
-    pub fn axis(&self) -> [f64; 2] {
-        [self.heading_rad.cos(), self.heading_rad.sin()]
-    }
-
-    /// Distance between two poses' positions, m.
-    pub fn distance_m(&self, other: &Pose2) -> f64 {
-        (self.x_m - other.x_m).hypot(self.y_m - other.y_m)
-    }
-}
+pub use aquamilr_control::Pose2;
 
 /// Segment centres and headings, head first, for the head segment at `head` and joint angles
 /// `alpha_rad` (joint i joins segment i-1 to i; `heading_i = heading_{i-1} + alpha_i`, so a

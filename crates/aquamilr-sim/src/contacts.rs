@@ -2,16 +2,8 @@
 //! control period, from rapier's contact impulses.
 
 use rapier2d_f64::prelude::{ColliderSet, NarrowPhase};
-use serde::Serialize;
 
-/// The mean contact force on one post over a control period.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
-pub struct PostForce {
-    /// The post's index in the model's `posts_m`.
-    pub post: usize,
-    /// Magnitude of the contact force, mean over the period, N.
-    pub force_n: f64,
-}
+pub use aquamilr_control::PostForce;
 
 /// Contact impulses summed per post since the last [`PostContacts::take_mean`].
 ///

@@ -23,6 +23,15 @@ pub enum SimError {
         /// Body length, m.
         body_length_m: f64,
     },
+    /// The sink a trial's ticks went to failed.
+    #[error("the trial's tick sink failed: {0}")]
+    Sink(String),
+    /// The sink ended the trial before it was decided.
+    #[error("the trial was stopped by its sink at t = {t_s} s, before it was decided")]
+    Stopped {
+        /// Time of the first tick that did not run, s.
+        t_s: f64,
+    },
     /// The perturbed lattice could not keep its minimum gap.
     #[error(
         "could not perturb post {post} by up to lattice.perturbation_m = {perturbation_m} m while keeping \

@@ -3,7 +3,7 @@
 //! water, fixed posts, and the paper's trial protocol.
 //!
 //! It is not a CLI and does no I/O: scenarios arrive as JSON values, results leave as typed
-//! records ([`TickRecord`] to a [`TickSink`], [`TrialResult`]). The controller it runs is
+//! records ([`TickRecord`] to a [`Sink`], [`TrialResult`]). The controller it runs is
 //! `aquamilr-control`'s, through the same actuator trait the robot's servos implement.
 //!
 //! Model, state, step: [`Model`] is built once from a [`Scenario`]; [`World`] holds all that
@@ -45,7 +45,7 @@ pub use contacts::PostForce;
 pub use error::SimError;
 pub use hull::{SegmentHull, segment_hull};
 pub use model::Model;
-pub use record::{Outcome, TickRecord, TickSink, TrialResult};
+pub use record::{BodyRecord, Discard, Outcome, Sink, TickRecord, TrialResult};
 pub use scenario::Scenario;
-pub use trial::{Start, place, run_trial};
+pub use trial::{SimRobot, Start, controller, place, run_trial, servo_reading, start_world};
 pub use world::World;

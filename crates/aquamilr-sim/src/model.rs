@@ -1,7 +1,7 @@
 //! The immutable model of a scenario: every derived quantity the step needs, computed once.
 
 use aquamilr_control::{
-    CableGeometry, CompliancePolicy, ControllerConfig, FeedbackParams, PolicyForm, Serpenoid,
+    CableGeometry, CompliancePolicy, ControlError, ControllerConfig, FeedbackParams, PolicyForm, Serpenoid,
 };
 
 use crate::error::SimError;
@@ -57,33 +57,7 @@ impl Model {
     pub fn new(scenario: &Scenario) -> Result<Self, SimError> {
         scenario.validate()?;
         let geometry = scenario.cable_geometry();
-        let gait = Serpenoid {
-            amplitude_rad: scenario.gait.amplitude_deg.to_radians(),
-            spatial_freq: scenario.gait.spatial_freq,
-            temporal_freq_hz: scenario.gait.temporal_freq_hz,
-        };
-        let compliance = &scenario.compliance;
-        let feedback = compliance.feedback.then(|| FeedbackParams {
-            thresholds: compliance.thresholds.clone(),
-            step: compliance.step,
-            hold_ticks: (compliance.hold_s * scenario.control.rate_hz).round() as u32,
-        });
-        let controller = ControllerConfig {
-            gait,
-            policy: CompliancePolicy {
-                geometry,
-                slack_m_per_rad: compliance.slack_mm_per_deg * 1e-3 * 180.0 / std::f64::consts::PI,
-                form: match compliance.policy {
-                    Policy::AsRun => PolicyForm::AsRun,
-                    Policy::AsPrinted => PolicyForm::AsPrinted,
-                },
-            },
-            g: compliance.g.per_joint(),
-            feedback,
-            joint_range_rad: scenario.body.joint_range_deg.to_radians(),
-        };
-        aquamilr_control::Controller::new(controller.clone())
-            .map_err(|error| SimError::scenario("gait", error.to_string()))?;
+        let controller = controller_config(scenario);
 
         let fluid = &scenario.fluid;
         let body = &scenario.body;
@@ -170,6 +144,63 @@ impl Model {
         let [width, height] = self.scenario.lattice.region_m;
         (0.0..=width).contains(&x_m) && (0.0..=height).contains(&y_m)
     }
+}
+
+/// The controller a scenario describes (eq. 1 gait, eq. 2-3 policy, eq. 4 feedback).
+pub fn controller_config(scenario: &Scenario) -> ControllerConfig {
+    let geometry = scenario.cable_geometry();
+    let gait = Serpenoid {
+        amplitude_rad: scenario.gait.amplitude_deg.to_radians(),
+        spatial_freq: scenario.gait.spatial_freq,
+        temporal_freq_hz: scenario.gait.temporal_freq_hz,
+    };
+    let compliance = &scenario.compliance;
+    let feedback = compliance.feedback.then(|| feedback_params(scenario));
+    ControllerConfig {
+        gait,
+        policy: CompliancePolicy {
+            geometry,
+            slack_m_per_rad: compliance.slack_mm_per_deg * 1e-3 * 180.0 / std::f64::consts::PI,
+            form: match compliance.policy {
+                Policy::AsRun => PolicyForm::AsRun,
+                Policy::AsPrinted => PolicyForm::AsPrinted,
+            },
+        },
+        g: compliance.g.per_joint(),
+        feedback,
+        joint_range_rad: scenario.body.joint_range_deg.to_radians(),
+    }
+}
+
+/// Eq. 4's constants as the scenario sets them (used only with `compliance.feedback`).
+pub fn feedback_params(scenario: &Scenario) -> FeedbackParams {
+    let compliance = &scenario.compliance;
+    FeedbackParams {
+        thresholds: compliance.thresholds.clone(),
+        step: compliance.step,
+        hold_ticks: (compliance.hold_s * scenario.control.rate_hz).round() as u32,
+    }
+}
+
+/// A controller parameter's error under the scenario key it comes from (`thresholds[1]` is
+/// `compliance.thresholds[1]`), its value in the scenario's unit.
+pub fn controller_error(error: ControlError) -> SimError {
+    let ControlError::OutOfRange { field, value, allowed } = error;
+    let (name, index) = field.split_at(field.find('[').unwrap_or(field.len()));
+    let (key, value) = match name {
+        "thresholds" => ("compliance.thresholds", value),
+        "step" => ("compliance.step", value),
+        "g" => ("compliance.g", value),
+        "amplitude_rad" => ("gait.amplitude_deg", value.to_degrees()),
+        "spatial_freq" => ("gait.spatial_freq", value),
+        "temporal_freq_hz" => ("gait.temporal_freq_hz", value),
+        "joint_range_rad" => ("body.joint_range_deg", value.to_degrees()),
+        "slack_m_per_rad" => ("compliance.slack_mm_per_deg", value * std::f64::consts::PI / 180.0 * 1e3),
+        "lc_m" => ("cable.lc_mm", value * 1e3),
+        "lj_m" => ("cable.lj_mm", value * 1e3),
+        other => (other, value),
+    };
+    SimError::scenario(format!("{key}{index}"), format!("{value} is out of range: allowed {allowed}"))
 }
 
 #[cfg(test)]

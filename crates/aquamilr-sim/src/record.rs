@@ -1,14 +1,12 @@
-//! What a trial produces: a typed record per control tick, sent to a sink, and the result.
+//! What a trial produces: a [`TickRecord`] per control tick, sent to a [`Sink`] (both
+//! `aquamilr-control`'s, the robot's too), and the [`TrialResult`] with its [`Outcome`].
 
-use aquamilr_control::{CablePair, JOINT_COUNT};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
-use crate::body::Pose2;
-use crate::contacts::PostForce;
-use crate::scenario::SEGMENT_COUNT;
+pub use aquamilr_control::record::{BodyRecord, Discard, Pose2, PostForce, Sink, TickRecord};
 
 /// How a trial ended.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Outcome {
     /// The head left the lattice region.
@@ -35,65 +33,6 @@ impl Outcome {
             Outcome::Timeout => "timeout",
         }
     }
-}
-
-/// The state of the robot and its controller at one control tick.
-#[derive(Clone, Debug, PartialEq)]
-pub struct TickRecord {
-    /// Time, s.
-    pub t_s: f64,
-    /// Head segment pose (its centre: the tracked dot).
-    pub head: Pose2,
-    /// Every segment's pose, head first.
-    pub segments: [Pose2; SEGMENT_COUNT],
-    /// Suggested angle of joints 1..=5, rad.
-    pub alpha_suggested_rad: [f64; JOINT_COUNT],
-    /// Actual angle of joints 1..=5, rad.
-    pub alpha_rad: [f64; JOINT_COUNT],
-    /// G of joints 1..=5.
-    pub g: [f64; JOINT_COUNT],
-    /// Whether the feedback controller holds each joint's G raised this tick (eq. 4's hold).
-    pub g_held: [bool; JOINT_COUNT],
-    /// Commanded cable lengths, m.
-    pub goal_m: [CablePair<f64>; JOINT_COUNT],
-    /// Actual cable lengths (pulley position), m.
-    pub cable_m: [CablePair<f64>; JOINT_COUNT],
-    /// Cable tension, the solver's impulse over the servo's last averaging window divided by
-    /// the window, N.
-    pub tension_n: [CablePair<f64>; JOINT_COUNT],
-    /// Servo shaft torque (that tension times pulley radius), N m.
-    pub shaft_torque_nm: [CablePair<f64>; JOINT_COUNT],
-    /// Present Load of every servo, fraction of stall torque.
-    pub present_load: [CablePair<f64>; JOINT_COUNT],
-    /// Present PWM of every servo, fraction of full drive.
-    pub present_pwm: [CablePair<f64>; JOINT_COUNT],
-    /// The load the controller read this tick (the register `compliance.load_signal` names),
-    /// fraction of maximum.
-    pub load: [CablePair<f64>; JOINT_COUNT],
-    /// Sum of all post contact forces, mean over the last control period, N.
-    pub contact_force_n: f64,
-    /// The posts pressed and each one's contact force, mean over the last control period,
-    /// sorted by post (their sum is `contact_force_n`).
-    pub post_forces: Vec<PostForce>,
-}
-
-/// Where tick records go. The simulator never formats output; sinks do.
-pub trait TickSink {
-    /// Receives one tick.
-    fn record(&mut self, tick: &TickRecord);
-}
-
-impl TickSink for Vec<TickRecord> {
-    fn record(&mut self, tick: &TickRecord) {
-        self.push(tick.clone());
-    }
-}
-
-/// A sink that keeps nothing.
-pub struct Discard;
-
-impl TickSink for Discard {
-    fn record(&mut self, _tick: &TickRecord) {}
 }
 
 /// A finished trial.

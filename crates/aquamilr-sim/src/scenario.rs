@@ -7,8 +7,8 @@ use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
 use crate::error::SimError;
 
-/// Number of rigid segments: the head, then one behind each joint.
-pub const SEGMENT_COUNT: usize = JOINT_COUNT + 1;
+// The number of rigid segments (the head, then one behind each joint) is the controller's.
+pub use aquamilr_control::SEGMENT_COUNT;
 
 /// A whole scenario. Every key is optional; a missing one takes its default.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
@@ -591,19 +591,7 @@ impl Scenario {
             };
             check(&key, g, |v| (0.0..=10.0).contains(&v), "[0, 10]")?;
         }
-        if compliance.thresholds.is_empty() || compliance.thresholds.len() > 10 {
-            return Err(SimError::scenario("compliance.thresholds", "needs 1 to 10 thresholds"));
-        }
-        let mut previous = 0.0;
-        for (k, &threshold) in compliance.thresholds.iter().enumerate() {
-            check(
-                &format!("compliance.thresholds[{k}]"),
-                threshold,
-                |v| v > previous && v <= 1.0,
-                "ascending, each in (0, 1] of stall torque",
-            )?;
-            previous = threshold;
-        }
+        // compliance.thresholds: the controller's rule (ascending, in (0, 1]), checked below.
         check("compliance.step", compliance.step, |v| (0.0..=5.0).contains(&v), "[0, 5]")?;
         check("compliance.hold_s", compliance.hold_s, |v| (0.0..=60.0).contains(&v), "[0, 60] s")?;
         check(
@@ -770,6 +758,12 @@ impl Scenario {
         if trial.placement_attempts == 0 {
             return Err(SimError::scenario("trial.placement_attempts", "0 is out of range: allowed >= 1"));
         }
+        // The controller's own rules, under the scenario keys they come from; eq. 4's
+        // thresholds are checked even with the feedback off, so a file is refused for them
+        // whatever the switch says.
+        use crate::model::{controller_config, controller_error, feedback_params};
+        feedback_params(self).check().map_err(controller_error)?;
+        aquamilr_control::Controller::new(controller_config(self)).map_err(controller_error)?;
         Ok(())
     }
 }

@@ -3,8 +3,10 @@
 
 use std::convert::Infallible;
 
+use aquamilr_control::control_loop::{self, LoopEnd, Observation, Plant, Schedule};
 use aquamilr_control::{
-    CableActuator, CableGoals, CablePair, Controller, JOINT_COUNT, RobotReading, ServoReading,
+    BodyRecord, CableActuator, CableGoals, CablePair, Controller, JOINT_COUNT, RobotReading, ServoReading,
+    Side, Sink, Tick, TickRecord,
 };
 use parry2d_f64::math::{Pose, Vector};
 use parry2d_f64::shape::{Ball, Capsule};
@@ -14,7 +16,7 @@ use crate::body::{Pose2, centred_poses};
 use crate::error::SimError;
 use crate::hull::segment_hull;
 use crate::model::Model;
-use crate::record::{Outcome, TickRecord, TickSink, TrialResult};
+use crate::record::{Outcome, TrialResult};
 use crate::scenario::SEGMENT_COUNT;
 use crate::seed::{Stream, rng};
 use crate::world::World;
@@ -69,23 +71,55 @@ pub fn place(model: &Model, seed: u64) -> Result<Start, SimError> {
     Err(SimError::Placement { attempts: trial.placement_attempts, body_length_m: model.body_length_m() })
 }
 
-/// The simulated robot behind the controller's actuator trait.
+/// The controller of `model`; an invalid configuration is reported under its scenario key.
+pub fn controller(model: &Model) -> Result<Controller, SimError> {
+    Controller::new(model.controller.clone()).map_err(crate::model::controller_error)
+}
+
+/// The start of a trial, as the simulator and the simulated bus both begin: the body placed for
+/// trial seed `seed` ([`place`]) with its cables at rest with the controller's first goals (its
+/// decision at t = 0 on idle servos).
+pub fn start_world(model: &Model, seed: u64) -> Result<World, SimError> {
+    let start = place(model, seed)?;
+    let idle = [CablePair::<ServoReading>::default(); JOINT_COUNT];
+    let first_goals = controller(model)?.tick(0.0, &idle).goals_m;
+    Ok(World::new(model, &start.poses, &start.alpha_rad, &first_goals))
+}
+
+/// What servo `side` of joint `joint` (0-based) reports: its pulley's cable length and the load
+/// register `compliance.load_signal` names.
+pub fn servo_reading(model: &Model, world: &World, joint: usize, side: Side) -> ServoReading {
+    ServoReading {
+        cable_length_m: world.cables()[joint].get(side).length_m,
+        load_fraction: world.registers()[joint].get(side).reading(model.scenario.compliance.load_signal),
+    }
+}
+
+/// The simulated robot: the controller's [`Plant`].
 pub struct SimRobot<'a> {
     model: &'a Model,
     /// The physics.
     pub world: World,
+    /// Physics steps taken.
+    pub steps: u64,
 }
 
 impl<'a> SimRobot<'a> {
     /// The robot at `start`, its cables at rest with `goals_m`.
     pub fn new(model: &'a Model, start: &Start, goals_m: &CableGoals) -> Self {
-        Self { model, world: World::new(model, &start.poses, &start.alpha_rad, goals_m) }
+        Self::from_world(model, World::new(model, &start.poses, &start.alpha_rad, goals_m))
+    }
+
+    /// The robot in `world`, its time taken as 0.
+    pub fn from_world(model: &'a Model, world: World) -> Self {
+        Self { model, world, steps: 0 }
     }
 
     /// Integrates one control period.
     pub fn advance_tick(&mut self) {
         for _ in 0..self.model.steps_per_tick {
             self.world.step(self.model);
+            self.steps += 1;
         }
     }
 }
@@ -94,13 +128,8 @@ impl CableActuator for SimRobot<'_> {
     type Error = Infallible;
 
     fn read(&mut self) -> Result<RobotReading, Infallible> {
-        let (cables, registers) = (self.world.cables(), self.world.registers());
-        let signal = self.model.scenario.compliance.load_signal;
         Ok(std::array::from_fn(|j| {
-            CablePair::from_fn(|side| ServoReading {
-                cable_length_m: cables[j].get(side).length_m,
-                load_fraction: registers[j].get(side).reading(signal),
-            })
+            CablePair::from_fn(|side| servo_reading(self.model, &self.world, j, side))
         }))
     }
 
@@ -110,85 +139,124 @@ impl CableActuator for SimRobot<'_> {
     }
 }
 
-/// Runs one trial with trial seed `seed`, sending every tick to `sink`.
-pub fn run_trial(model: &Model, seed: u64, sink: &mut impl TickSink) -> Result<TrialResult, SimError> {
-    let start = place(model, seed)?;
-    let mut controller =
-        Controller::new(model.controller.clone()).map_err(|e| SimError::scenario("gait", e.to_string()))?;
-    let idle = [CablePair::<ServoReading>::default(); JOINT_COUNT];
-    let first_goals = controller.clone().tick(0.0, &idle).goals_m;
-    let mut robot = SimRobot::new(model, &start, &first_goals);
-    let trial = &model.scenario.trial;
-    let tick_s = model.tick_s();
-    let mut heads: Vec<Pose2> = Vec::new();
-    let mut steps = 0u64;
-    for k in 0u64.. {
-        let t_s = k as f64 * tick_s;
-        let reading = robot.read().unwrap_or_else(|never| match never {});
-        let tick = controller.tick(t_s, &reading);
-        robot.command(&tick.goals_m).unwrap_or_else(|never| match never {});
-        let record = tick_record(model, &mut robot.world, &tick, &reading);
-        sink.record(&record);
-        let head = record.head;
+impl Plant for SimRobot<'_> {
+    /// Steps taken times `sim.dt_s`: the time of the last step, s.
+    fn now_s(&self) -> f64 {
+        self.steps as f64 * self.model.dt_s()
+    }
+
+    /// Integrates whole `sim.dt_s` steps up to `t_s`.
+    fn advance_to(&mut self, t_s: f64) -> Result<(), Infallible> {
+        let due = (t_s / self.model.dt_s()).round() as u64;
+        while self.steps < due {
+            self.world.step(self.model);
+            self.steps += 1;
+        }
+        Ok(())
+    }
+
+    fn observe(&mut self, tick: &Tick, _reading: &RobotReading) -> Observation {
+        let world = &mut self.world;
+        let segments = world.segment_poses();
+        let registers = *world.registers();
+        let servo = &self.model.servo;
+        let body = BodyRecord {
+            head: segments[0],
+            segments,
+            tension_n: registers.map(|pair| pair.map(|r| r.tension_n)),
+            present_load: registers.map(|pair| pair.map(|r| r.present_load)),
+            present_pwm: registers.map(|pair| pair.map(|r| r.present_pwm)),
+            longest_stall_s: world.longest_stall_s(),
+            contact_force_n: world.take_mean_contact_force_n(),
+            post_forces: world.take_post_forces(),
+        };
+        Observation {
+            goal_m: tick.goals_m,
+            alpha_rad: world.joint_state().angle_rad,
+            shaft_torque_nm: registers.map(|pair| pair.map(|r| r.shaft_torque_nm(servo))),
+            body: Some(body),
+            bus: None,
+        }
+    }
+}
+
+/// The trial's outcome, judged tick by tick in front of the caller's sink: the sink sees every
+/// tick, the judge ends the run on the first tick that decides it.
+struct Judge<'m, S> {
+    model: &'m Model,
+    sink: S,
+    /// Head poses of the ticks before the current one.
+    heads: Vec<Pose2>,
+    /// The deciding tick: its outcome, time and head pose.
+    decided: Option<(Outcome, f64, Pose2)>,
+}
+
+impl<S: Sink> Judge<'_, S> {
+    fn outcome(&self, tick: &TickRecord) -> Option<Outcome> {
+        let (model, body) = (self.model, tick.body());
+        let k = self.heads.len();
         let window = model.jam_window_ticks;
-        let outcome = if robot.world.longest_stall_s() >= model.servo.overload_time_s {
+        if body.longest_stall_s >= model.servo.overload_time_s {
             Some(Outcome::MotorFailure)
-        } else if !model.in_region(head.x_m, head.y_m) {
+        } else if !model.in_region(body.head.x_m, body.head.y_m) {
             Some(Outcome::Traversed)
-        } else if k as usize >= window && heads[k as usize - window].distance_m(&head) < trial.jam_distance_m
+        } else if k >= window
+            && self.heads[k - window].distance_m(&body.head) < model.scenario.trial.jam_distance_m
         {
             Some(Outcome::Jammed)
-        } else if t_s >= trial.max_time_s - 1e-9 {
+        } else if tick.t_s >= model.scenario.trial.max_time_s - 1e-9 {
             Some(Outcome::Timeout)
         } else {
             None
-        };
-        if let Some(outcome) = outcome {
-            let start_head = heads.first().copied().unwrap_or(head);
-            let distance_m = start_head.distance_m(&head);
-            return Ok(TrialResult {
-                seed,
-                outcome,
-                start: start_head,
-                end: head,
-                distance_m,
-                duration_s: t_s,
-                mean_speed_m_s: if t_s > 0.0 { distance_m / t_s } else { 0.0 },
-                steps,
-            });
         }
-        heads.push(head);
-        robot.advance_tick();
-        steps += model.steps_per_tick as u64;
     }
-    unreachable!("the trial loop only ends by returning")
 }
 
-fn tick_record(
-    model: &Model,
-    world: &mut World,
-    tick: &aquamilr_control::Tick,
-    reading: &RobotReading,
-) -> TickRecord {
-    let segments = world.segment_poses();
-    let joints = world.joint_state();
-    let (cables, registers) = (world.cables(), world.registers());
-    TickRecord {
-        t_s: tick.t_s,
-        head: segments[0],
-        segments,
-        alpha_suggested_rad: tick.alpha_suggested_rad,
-        alpha_rad: joints.angle_rad,
-        g: tick.g,
-        g_held: tick.g_held,
-        goal_m: tick.goals_m,
-        cable_m: std::array::from_fn(|j| cables[j].map(|c| c.length_m)),
-        tension_n: std::array::from_fn(|j| registers[j].map(|r| r.tension_n)),
-        shaft_torque_nm: std::array::from_fn(|j| registers[j].map(|r| r.shaft_torque_nm(&model.servo))),
-        present_load: std::array::from_fn(|j| registers[j].map(|r| r.present_load)),
-        present_pwm: std::array::from_fn(|j| registers[j].map(|r| r.present_pwm)),
-        load: std::array::from_fn(|j| reading[j].map(|r| r.load_fraction)),
-        contact_force_n: world.take_mean_contact_force_n(),
-        post_forces: world.take_post_forces(),
+impl<S: Sink> Sink for Judge<'_, S> {
+    type Error = S::Error;
+
+    fn record(&mut self, tick: &TickRecord) -> Result<bool, S::Error> {
+        let go_on = self.sink.record(tick)?;
+        let head = tick.body().head;
+        if let Some(outcome) = self.outcome(tick) {
+            self.decided = Some((outcome, tick.t_s, head));
+            return Ok(false);
+        }
+        self.heads.push(head);
+        Ok(go_on)
     }
+}
+
+/// Runs one trial with trial seed `seed`: the control loop on the simulated robot, judged
+/// (traversed, jammed, motor failure, timeout) after every tick; every tick goes to `sink`.
+pub fn run_trial<S: Sink>(model: &Model, seed: u64, sink: &mut S) -> Result<TrialResult, SimError>
+where
+    S::Error: std::fmt::Display,
+{
+    let mut controller = controller(model)?;
+    let mut robot = SimRobot::from_world(model, start_world(model, seed)?);
+    let mut judge = Judge { model, sink, heads: Vec::new(), decided: None };
+    let schedule = Schedule { rate_hz: model.scenario.control.rate_hz, duration_s: f64::INFINITY };
+    let report = control_loop::run(&mut controller, &mut robot, schedule, &mut judge);
+    let t_s = schedule.time_s(report.ticks_run);
+    match report.end {
+        LoopEnd::SinkFailed { error, .. } => return Err(SimError::Sink(error.to_string())),
+        LoopEnd::Faulted { error, .. } => match error {},
+        LoopEnd::Completed | LoopEnd::Stopped { .. } => {}
+    }
+    let Some((outcome, duration_s, end)) = judge.decided else {
+        return Err(SimError::Stopped { t_s });
+    };
+    let start = judge.heads.first().copied().unwrap_or(end);
+    let distance_m = start.distance_m(&end);
+    Ok(TrialResult {
+        seed,
+        outcome,
+        start,
+        end,
+        distance_m,
+        duration_s,
+        mean_speed_m_s: if duration_s > 0.0 { distance_m / duration_s } else { 0.0 },
+        steps: robot.steps,
+    })
 }

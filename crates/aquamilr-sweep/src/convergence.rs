@@ -4,7 +4,9 @@
 //! Wilson 95 % interval) and the mean load reading agrees within a tolerance, not only the mean
 //! speed.
 
-use aquamilr_sim::{Model, Outcome, Scenario, TickRecord, TickSink, run_trial};
+use std::convert::Infallible;
+
+use aquamilr_sim::{Model, Outcome, Scenario, Sink, TickRecord, run_trial};
 use rayon::prelude::*;
 
 use crate::error::SweepError;
@@ -52,8 +54,10 @@ struct LoadTally {
     ticks: usize,
 }
 
-impl TickSink for LoadTally {
-    fn record(&mut self, tick: &TickRecord) {
+impl Sink for LoadTally {
+    type Error = Infallible;
+
+    fn record(&mut self, tick: &TickRecord) -> Result<bool, Infallible> {
         let largest = tick.shaft_torque_nm.iter().flat_map(|p| [p.left, p.right]).fold(0.0, f64::max);
         let stalled = largest >= aquamilr_sim::servo::STALL_FRACTION * self.stall_torque_nm;
         for joint in &tick.load {
@@ -69,6 +73,7 @@ impl TickSink for LoadTally {
             self.loaded_ticks += 1;
         }
         self.ticks += 1;
+        Ok(true)
     }
 }
 

@@ -17,8 +17,8 @@ pub struct TrialRecord {
     pub trial: usize,
     /// The trial's seed.
     pub seed: u64,
-    /// How it ended (`traversed`, `jammed`, `motor_failure`, `timeout`).
-    pub outcome: String,
+    /// How it ended (in files `traversed`, `jammed`, `motor_failure`, `timeout`).
+    pub outcome: Outcome,
     /// Start-to-end distance of the head, m.
     pub distance_m: f64,
     /// Duration, s.
@@ -36,7 +36,7 @@ impl TrialRecord {
             configuration,
             trial,
             seed: result.seed,
-            outcome: result.outcome.name().to_string(),
+            outcome: result.outcome,
             distance_m: result.distance_m,
             duration_s: result.duration_s,
             mean_speed_m_s: result.mean_speed_m_s,
@@ -46,7 +46,7 @@ impl TrialRecord {
 
     /// A jam or a motor failure: an event for survival analysis.
     pub fn is_event(&self) -> bool {
-        self.outcome == Outcome::Jammed.name() || self.outcome == Outcome::MotorFailure.name()
+        matches!(self.outcome, Outcome::Jammed | Outcome::MotorFailure)
     }
 }
 
@@ -84,7 +84,7 @@ pub fn summaries(plan: &Plan, records: &[TrialRecord]) -> Vec<Summary> {
         .map(|configuration| {
             let own: Vec<&TrialRecord> =
                 records.iter().filter(|r| r.configuration == configuration.index).collect();
-            let counts = Outcome::ALL.map(|o| own.iter().filter(|r| r.outcome == o.name()).count());
+            let counts = Outcome::ALL.map(|o| own.iter().filter(|r| r.outcome == o).count());
             let n = own.len();
             let distances: Vec<f64> = own.iter().map(|r| r.distance_m).collect();
             let speeds: Vec<f64> = own.iter().map(|r| r.mean_speed_m_s).collect();

@@ -7,7 +7,7 @@ use std::time::{SystemTime, UNIX_EPOCH};
 use anyhow::Context;
 use aquamilr_control::Controller;
 use aquamilr_control::dynamixel::{
-    DynamixelRobot, RealTimeClock, ReplyTally, RobotConfig, RunOutcome, RunReport, StartMode, run as run_loop,
+    DynamixelRobot, ReplyTally, RobotConfig, RunOutcome, RunReport, StartMode, run as run_loop,
 };
 use aquamilr_io::{load_scenario, write_atomically};
 use aquamilr_sim::{Model, Scenario};
@@ -61,14 +61,10 @@ fn plan(args: RobotRunArgs) -> anyhow::Result<Plan> {
     let model = Model::new(&loaded.scenario).map_err(|error| usage(format!("{error:#}")))?;
     let controller = Controller::new(model.controller.clone()).map_err(|error| usage(error.to_string()))?;
     let robot = robot_file::with_port(robot_file::load(&args.robot)?, args.port);
-    let scenario_rate = loaded.scenario.control.rate_hz;
-    if (scenario_rate - robot.rate_hz).abs() > 1e-9 {
-        return Err(usage(format!(
-            "the scenario's control.rate_hz = {scenario_rate} but the robot file's rate_hz = {}: \
-             eq. 4's hold and the gait's ticks are counted at the scenario's rate; make them equal",
-            robot.rate_hz
-        )));
-    }
+    let scenario = &loaded.scenario;
+    robot
+        .check_scenario(scenario.servo.pulley_radius_mm, scenario.control.rate_hz)
+        .map_err(|error| usage(format!("robot file {}: {error}", args.robot.display())))?;
     let duration_s = args.duration.unwrap_or(loaded.scenario.trial.max_time_s);
     if !(duration_s.is_finite() && duration_s > 0.0) {
         return Err(usage(format!("--duration {duration_s} is out of range: allowed > 0 s")));
@@ -109,7 +105,8 @@ pub fn run(args: RobotRunArgs) -> anyhow::Result<()> {
         robot.ids(),
         robot.port
     );
-    let report = run_loop(&mut controller, started, &mut RealTimeClock::new(), duration_s, &mut log);
+    let report =
+        run_loop(&mut controller, started, &mut aquamilr_control::RealTimeClock::new(), duration_s, &mut log);
 
     write_summary(&log_dir, &scenario, &robot, mode, &report)?;
     let shutdown = &report.shutdown;
@@ -121,7 +118,7 @@ pub fn run(args: RobotRunArgs) -> anyhow::Result<()> {
             shutdown.confirmed_off
         );
     }
-    if let Some(error) = log.error {
+    if let Some(error) = &report.sink_error {
         anyhow::bail!("the log could not be written ({error}); the run was stopped, torque confirmed off");
     }
     let ended = match &report.outcome {
@@ -177,7 +174,7 @@ fn write_summary(
     scenario: &Scenario,
     robot: &RobotConfig,
     mode: StartMode,
-    report: &RunReport,
+    report: &RunReport<csv::Error>,
 ) -> anyhow::Result<()> {
     let outcome = match &report.outcome {
         RunOutcome::Completed => json!({"kind": "completed"}),

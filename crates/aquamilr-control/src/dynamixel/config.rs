@@ -6,6 +6,8 @@ use serde::{Deserialize, Serialize};
 use crate::cable::{CablePair, Side};
 use crate::gait::JOINT_COUNT;
 
+use super::slots::{SERVO_COUNT, joint_side, slot};
+
 use aquamilr_xl430::{
     BAUD_RATES, EXTENDED_POSITION_RANGE_TICKS, MAX_ID, PWM_LIMIT_MAX, WATCHDOG_UNIT_MS, operating_mode,
 };
@@ -30,6 +32,22 @@ pub enum RobotConfigError {
         value: String,
         /// The allowed range, in words.
         allowed: String,
+    },
+    /// The robot file and the scenario disagree on a quantity both give.
+    #[error(
+        "{key} = {value} but the scenario's {scenario_key} = {scenario_value}: the robot file and \
+         the scenario describe one robot (the simulation, the conversions and eq. 4's hold depend on \
+         it); make them equal"
+    )]
+    Disagrees {
+        /// The robot file's key, e.g. `pulley_radius_mm`.
+        key: &'static str,
+        /// Its value.
+        value: f64,
+        /// The scenario's key, e.g. `servo.pulley_radius_mm`.
+        scenario_key: &'static str,
+        /// Its value.
+        scenario_value: f64,
     },
     /// Two cables given the same servo ID.
     #[error("{first} and {second} are both servo ID {id}: every cable needs its own ID")]
@@ -65,33 +83,8 @@ impl Default for ServoConfig {
     }
 }
 
-/// The two cable servos of one joint.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct ServoPair {
-    /// The servo of the left cable.
-    pub left: ServoConfig,
-    /// The servo of the right cable.
-    pub right: ServoConfig,
-}
-
-impl ServoPair {
-    /// The servo of `side`.
-    pub fn get(&self, side: Side) -> &ServoConfig {
-        match side {
-            Side::Left => &self.left,
-            Side::Right => &self.right,
-        }
-    }
-
-    /// The servo of `side`, mutably.
-    pub fn get_mut(&mut self, side: Side) -> &mut ServoConfig {
-        match side {
-            Side::Left => &mut self.left,
-            Side::Right => &mut self.right,
-        }
-    }
-}
+/// The two cable servos of one joint (`left`, `right`).
+pub type ServoPair = CablePair<ServoConfig>;
 
 /// The servos of joints 1..=5 (joint 1 nearest the head).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
@@ -242,23 +235,41 @@ impl RobotConfig {
         serde_json::to_string_pretty(self).expect("a robot config always serializes")
     }
 
+    /// The rule that the robot file and a scenario describe one robot: the pulley radius
+    /// (`pulley_radius_mm`, the scenario's `servo.pulley_radius_mm`) and the control rate
+    /// (`rate_hz`, the scenario's `control.rate_hz`) are the same. Checked once, where a robot
+    /// file meets a scenario: `validate`, `hardware run` and the simulated bus.
+    pub fn check_scenario(&self, pulley_radius_mm: f64, rate_hz: f64) -> Result<(), RobotConfigError> {
+        let pairs = [
+            ("pulley_radius_mm", self.pulley_radius_mm, "servo.pulley_radius_mm", pulley_radius_mm),
+            ("rate_hz", self.rate_hz, "control.rate_hz", rate_hz),
+        ];
+        for (key, value, scenario_key, scenario_value) in pairs {
+            if (value - scenario_value).abs() > 1e-9 {
+                return Err(RobotConfigError::Disagrees { key, value, scenario_key, scenario_value });
+            }
+        }
+        Ok(())
+    }
+
     /// The dotted key of a servo field, e.g. `servos.joint_3.left.id` for joint index 2.
     pub fn servo_key(joint: usize, side: Side, field: &str) -> String {
         format!("servos.joint_{}.{}.{field}", joint + 1, side.name())
     }
 
-    /// The ID of the `side` servo of joint index `joint` (0 is joint 1), default applied.
+    /// The ID of the `side` servo of joint index `joint` (0 is joint 1), default applied: its
+    /// bus slot plus one (joint 1 left is 1, joint 5 right is 10).
     pub fn servo_id(&self, joint: usize, side: Side) -> u8 {
-        let default = match side {
-            Side::Left => 2 * joint as u8 + 1,
-            Side::Right => 2 * joint as u8 + 2,
-        };
+        let default = slot(joint, side) as u8 + 1;
         self.servos.joint(joint).get(side).id.unwrap_or(default)
     }
 
-    /// Every servo ID in bus order: joint 1 left, joint 1 right, ..., joint 5 right.
-    pub fn ids(&self) -> [u8; 2 * JOINT_COUNT] {
-        std::array::from_fn(|slot| self.servo_id(slot / 2, Side::BOTH[slot % 2]))
+    /// Every servo ID in bus order (see [`slots`](super::slots)).
+    pub fn ids(&self) -> [u8; SERVO_COUNT] {
+        std::array::from_fn(|s| {
+            let (joint, side) = joint_side(s);
+            self.servo_id(joint, side)
+        })
     }
 
     /// The zero offsets of every cable, ticks.

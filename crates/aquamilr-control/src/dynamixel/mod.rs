@@ -4,8 +4,10 @@
 //! This module is the crate's only I/O. [`RobotConfig`] is the robot file (`scenarios/robot.json`);
 //! [`DynamixelRobot::start`] checks the bus (ping, model 1090, no hardware error) before it writes
 //! anything, configures the servos with torque off, and powers them ([`StartMode::Live`]) or not
-//! ([`StartMode::DryRun`]); [`run`] is the fixed-rate loop with an injected [`Clock`] that logs one
-//! [`TickLog`] per tick to a [`LogSink`]. The robot shuts itself down (torque off, read back) on a
+//! ([`StartMode::DryRun`]); [`run`] is the crate's one control loop
+//! ([`control_loop::run`](crate::control_loop::run)) on the robot sleeping on an injected
+//! [`Clock`](crate::Clock), sending one [`TickRecord`](crate::TickRecord) per tick to a
+//! [`Sink`](crate::Sink). The robot shuts itself down (torque off, read back) on a
 //! fault, on drop and while unwinding from a panic. [`scan`] and [`calibrate`] are bench tools.
 //!
 //! On a noisy bus: every exchange goes through one [`RetryPolicy`] (a tick's `read_retries`;
@@ -32,28 +34,26 @@
 //! assert_eq!(error.to_string(), "servos.joint_2.left.id and servos.joint_3.left.id are both servo ID 5: every cable needs its own ID");
 //! ```
 
-mod clock;
 mod config;
-mod control_loop;
 mod error;
 mod pulley;
 mod retry;
 mod robot;
+mod run;
 mod scan;
+pub mod slots;
 mod startup;
 mod tally;
 pub mod transfer;
 
-pub use clock::{Clock, ManualClock, RealTimeClock};
 pub use config::{JointServos, RobotConfig, RobotConfigError, ServoConfig, ServoPair, ZeroOffsets};
-pub use control_loop::{LogSink, Overrun, RunOutcome, RunReport, TickLog, run};
 pub use error::{DynamixelError, FaultCause, HardwareFault, ShutdownReport, StartupRefusal, WrongModel};
 pub use pulley::{CableServo, joint_angle_rad, tick_length_m};
 pub use retry::RetryPolicy;
-pub use robot::{
-    DynamixelRobot, MONITOR_CYCLE_READS, SERVO_COUNT, SETUP_TIMEOUT, StartMode, bus_from_port, open_bus,
-};
+pub use robot::{DynamixelRobot, MONITOR_CYCLE_READS, SETUP_TIMEOUT, StartMode, bus_from_port, open_bus};
+pub use run::{ClockedRobot, RunOutcome, RunReport, run};
 pub use scan::{ScanEntry, ScanReport, calibrate, calibrate_bus, scan, scan_bus};
+pub use slots::SERVO_COUNT;
 pub use tally::{
     CorruptReplies, NOISE_WINDOW_READS, NOISY_BUS_ADVICE, NoiseReport, NoiseSpan, ReplyCounts, ReplyTally,
     ServoReplies,

@@ -8,7 +8,7 @@ use crate::cable::{CableGeometry, CablePair, Side};
 
 use aquamilr_xl430::TICKS_PER_TURN;
 
-/// How one servo's position maps to its cable's length, and the goals it may be sent.
+/// How one servo's position maps to its cable's length.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CableServo {
     /// Dynamixel ID.
@@ -21,15 +21,10 @@ pub struct CableServo {
     pub tick_length_m: f64,
     /// Cable length at `zero_offset_ticks`, `2 Lj`, m.
     pub straight_length_m: f64,
-    /// `(shortest, longest)` goal the joint's mechanical range allows, m.
-    pub goal_range_m: (f64, f64),
-    /// `(lowest, highest)` Goal Position the servo accepts, ticks.
-    pub encoder_range_ticks: (i32, i32),
 }
 
 impl CableServo {
-    /// The servo of joint `joint` (0-based) `side` as the robot file describes it, with no goal
-    /// or encoder clamp (set `goal_range_m` and `encoder_range_ticks` to clamp).
+    /// The servo of joint `joint` (0-based) `side` as the robot file describes it.
     pub fn from_robot(
         robot: &super::RobotConfig,
         geometry: &crate::CableGeometry,
@@ -43,8 +38,6 @@ impl CableServo {
             zero_offset_ticks: servo.zero_offset_ticks,
             tick_length_m: tick_length_m(robot.pulley_radius_mm),
             straight_length_m: 2.0 * geometry.lj_m,
-            goal_range_m: (f64::NEG_INFINITY, f64::INFINITY),
-            encoder_range_ticks: (i32::MIN, i32::MAX),
         }
     }
 
@@ -54,16 +47,13 @@ impl CableServo {
         self.straight_length_m - reeled_ticks * self.tick_length_m
     }
 
-    /// Goal Position for a goal cable length: the length clamped to the joint's range, converted
-    /// to the nearest tick and clamped to the encoder range, ticks.
+    /// Goal Position for a goal cable length: the nearest tick (a NaN length is the straight
+    /// one), ticks. The limits are not the conversion's: see [`GoalLimits`](crate::GoalLimits).
     pub fn goal_ticks(&self, length_m: f64) -> i32 {
-        let (shortest, longest) = self.goal_range_m;
-        let length_m =
-            if length_m.is_nan() { self.straight_length_m } else { length_m.clamp(shortest, longest) };
+        let length_m = if length_m.is_nan() { self.straight_length_m } else { length_m };
         let reeled_ticks = ((self.straight_length_m - length_m) / self.tick_length_m).round();
         let ticks = f64::from(self.zero_offset_ticks) + f64::from(self.direction) * reeled_ticks;
-        let (lowest, highest) = self.encoder_range_ticks;
-        ticks.clamp(f64::from(lowest), f64::from(highest)) as i32
+        ticks as i32
     }
 }
 
@@ -101,8 +91,6 @@ mod tests {
             zero_offset_ticks: 2048,
             tick_length_m: tick_length_m(4.76),
             straight_length_m: 2.0 * geometry.lj_m,
-            goal_range_m: (0.009, 0.0656),
-            encoder_range_ticks: (0, 4095),
         }
     }
 
@@ -133,15 +121,12 @@ mod tests {
     }
 
     #[test]
-    fn goals_are_clamped_to_the_encoder_range() {
+    fn goals_past_one_turn_convert_without_a_clamp() {
         // L_right(55 deg) = 22.979 884 mm is (48.76 - 22.979 884) / 0.007 301 75 = 3530.7 ticks
-        // reeled in: past 4095 from a zero offset of 2048.
+        // reeled in: past 4095 from a zero offset of 2048 (the encoder limit is GoalLimits').
         let servo = lab_servo(1);
-        assert_eq!(servo.goal_ticks(0.022_979_884), 4095);
-        let wide = CableServo { encoder_range_ticks: (-1_048_575, 1_048_575), ..servo };
-        assert_eq!(wide.goal_ticks(0.022_979_884), 2048 + 3531);
-        // And to the joint's range: longer than 65.6 mm is 65.6 mm.
-        assert_eq!(wide.goal_ticks(0.1), wide.goal_ticks(0.0656));
+        assert_eq!(servo.goal_ticks(0.022_979_884), 2048 + 3531);
+        assert_eq!(servo.goal_ticks(f64::NAN), 2048, "a NaN goal holds straight");
     }
 
     #[test]

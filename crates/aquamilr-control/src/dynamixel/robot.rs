@@ -4,7 +4,7 @@
 use std::time::Duration;
 
 use crate::actuator::{CableActuator, CableGoals, RobotReading, ServoReading};
-use crate::cable::{CableGeometry, CablePair, Side};
+use crate::cable::{CableGeometry, CablePair};
 use crate::controller::Controller;
 use crate::gait::JOINT_COUNT;
 
@@ -12,6 +12,7 @@ use super::config::RobotConfig;
 use super::error::{DynamixelError, FaultCause, HardwareFault, ShutdownReport};
 use super::pulley::CableServo;
 use super::retry::{RetryPolicy, RetryingBus};
+use super::slots::{SERVO_COUNT, from_slots, joint_side, slot};
 use super::startup::StartUp;
 use super::tally::{
     CorruptReplies, NOISE_WINDOW_READS, NoiseReport, NoiseSpan, NoiseWindow, ReplyCounts, ReplyTally,
@@ -27,9 +28,6 @@ pub const STATE_BLOCK_LEN: u16 = 10;
 
 /// Offset of Present Position in the state block.
 const STATE_BLOCK_POSITION_AT: usize = (address::PRESENT_POSITION - address::PRESENT_LOAD) as usize;
-
-/// Servo axes on the robot: two per joint.
-pub const SERVO_COUNT: usize = 2 * JOINT_COUNT;
 
 /// How long a start-up, calibration or scan exchange waits for its reply (dynamixel2 waits 34 ms).
 pub const SETUP_TIMEOUT: Duration = Duration::from_millis(40);
@@ -78,6 +76,8 @@ pub struct DynamixelRobot {
     geometry: CableGeometry,
     /// Joints 1..=5.
     servos: [CablePair<CableServo>; JOINT_COUNT],
+    /// `(lowest, highest)` Goal Position each servo accepts, bus order, ticks.
+    encoder_range_ticks: [(i32, i32); SERVO_COUNT],
     /// Bus order: joint 1 left, joint 1 right, ..., joint 5 right.
     ids: [u8; SERVO_COUNT],
     /// A tick's read.
@@ -108,14 +108,6 @@ impl std::fmt::Debug for DynamixelRobot {
             .field("missed", &self.missed)
             .finish_non_exhaustive()
     }
-}
-
-fn slot_of(joint: usize, side: Side) -> usize {
-    2 * joint + usize::from(side == Side::Right)
-}
-
-fn joint_side(slot: usize) -> (usize, Side) {
-    (slot / 2, Side::BOTH[slot % 2])
 }
 
 /// Opens the U2D2 at `port` (raw, 8N1, `baud`) as a dynamixel2 bus.
@@ -199,8 +191,7 @@ impl DynamixelRobot {
     ///    reading back; written again only if it did not take), Bus Watchdog armed. From here the
     ///    watchdog runs: call the first read within `watchdog_ms`.
     ///
-    /// Goals are clamped to the controller's [`Controller::goal_range_m`] and to the encoder range;
-    /// the cable length at straight is `2 Lj` of the controller's geometry.
+    /// The cable length at straight is `2 Lj` of the controller's geometry.
     pub fn start(
         bus: DynamixelBus,
         config: &RobotConfig,
@@ -253,13 +244,8 @@ impl DynamixelRobot {
         }
 
         let geometry = controller.config().policy.geometry;
-        let goal_range_m = controller.goal_range_m();
         let servos = std::array::from_fn(|joint| {
-            CablePair::from_fn(|side| CableServo {
-                goal_range_m: *goal_range_m.get(side),
-                encoder_range_ticks: encoder_range_ticks[slot_of(joint, side)],
-                ..CableServo::from_robot(config, &geometry, joint, side)
-            })
+            CablePair::from_fn(|side| CableServo::from_robot(config, &geometry, joint, side))
         });
         let mut robot = DynamixelRobot {
             bus,
@@ -267,6 +253,7 @@ impl DynamixelRobot {
             mode,
             geometry,
             servos,
+            encoder_range_ticks,
             ids,
             tick: RetryPolicy::per_tick(config),
             patient,
@@ -343,11 +330,25 @@ impl DynamixelRobot {
 
     /// Consecutive missed reads of every servo, joints 1..=5 (0 after a good read).
     pub fn missed_reads(&self) -> [CablePair<u32>; JOINT_COUNT] {
-        std::array::from_fn(|joint| CablePair::from_fn(|side| self.missed[slot_of(joint, side)]))
+        from_slots(&self.missed)
     }
 
-    /// The goal lengths last commanded, after the joint-range and encoder clamps and the rounding
-    /// to ticks (what the servos were sent), m. Before the first command: the start-up positions.
+    /// `(shortest, longest)` cable length each servo's encoder range allows (the position
+    /// limits read at start-up in position mode, ±256 turns in extended position mode), joints
+    /// 1..=5, m: the [`GoalLimits`](crate::GoalLimits) that [`run`](super::run) drives inside.
+    pub fn encoder_limits_m(&self) -> [CablePair<(f64, f64)>; JOINT_COUNT] {
+        std::array::from_fn(|joint| {
+            CablePair::from_fn(|side| {
+                let servo = self.servos[joint].get(side);
+                let (lowest, highest) = self.encoder_range_ticks[slot(joint, side)];
+                let (a, b) = (servo.length_m(lowest), servo.length_m(highest));
+                (a.min(b), a.max(b))
+            })
+        })
+    }
+
+    /// The goal lengths last commanded, after the rounding to ticks (what the servos were
+    /// sent), m. Before the first command: the start-up positions.
     pub fn commanded_m(&self) -> CableGoals {
         self.commanded_m
     }
@@ -585,8 +586,8 @@ impl CableActuator for DynamixelRobot {
         self.read_servos()
     }
 
-    /// Goal Position of every servo, clamped to the joint and encoder ranges; written only in
-    /// [`StartMode::Live`].
+    /// Goal Position of every servo (the nearest tick; not clamped here: [`run`](super::run)
+    /// drives inside [`DynamixelRobot::encoder_limits_m`]); written only in [`StartMode::Live`].
     fn command(&mut self, goals_m: &CableGoals) -> Result<(), DynamixelError> {
         self.command_goals(goals_m)
     }

@@ -3,12 +3,11 @@
 use std::collections::BTreeMap;
 use std::time::Duration;
 
-use crate::cable::CablePair;
-
 use super::config::{RobotConfig, ZeroOffsets};
 use super::error::{DynamixelError, StartupRefusal};
 use super::retry::{RetryPolicy, RetryingBus};
-use super::robot::{SERVO_COUNT, SETUP_TIMEOUT, open_bus};
+use super::robot::{SETUP_TIMEOUT, open_bus};
+use super::slots::{SERVO_COUNT, from_slots};
 use super::startup::StartUp;
 use super::tally::ReplyCounts;
 use super::transfer::{self, DynamixelBus, ReplyFault};
@@ -116,5 +115,5 @@ pub fn calibrate_bus(bus: &mut DynamixelBus, config: &RobotConfig) -> Result<Zer
         let bytes = start_up.read(id, address::PRESENT_POSITION, 4, "present position")?;
         present[slot] = i32::from_le_bytes([bytes[0], bytes[1], bytes[2], bytes[3]]);
     }
-    Ok(std::array::from_fn(|joint| CablePair { left: present[2 * joint], right: present[2 * joint + 1] }))
+    Ok(from_slots(&present))
 }

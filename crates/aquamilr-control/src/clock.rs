@@ -75,9 +75,13 @@ mod tests {
     }
 
     #[test]
-    fn real_time_clock_does_not_wait_for_the_past() {
+    fn real_time_clock_sleeps_until_the_time_and_not_for_the_past() {
         let mut clock = RealTimeClock::new();
+        // A time in the past returns (a negative sleep would panic in Duration).
         clock.sleep_until(-1.0);
-        assert!(clock.now_s() >= 0.0);
+        let before_s = clock.now_s();
+        let wake_s = before_s + 0.005;
+        clock.sleep_until(wake_s);
+        assert!(clock.now_s() >= wake_s, "woke at {} s, before {wake_s} s", clock.now_s());
     }
 }
