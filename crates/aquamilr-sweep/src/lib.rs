@@ -1,7 +1,8 @@
 //! Sweeps of AquaMILR trials: a sweep file's grid expanded into configurations, every trial's
 //! seed derived from (sweep seed, configuration, trial), the trials run in parallel on a rayon
-//! pool, and the statistics the paper reports (success rates with Wilson intervals,
-//! Kaplan-Meier survival against distance with Greenwood bands).
+//! pool (and any list of (model, seed) trials, [`run_batch`]), and the statistics the paper
+//! reports (success rates with Wilson intervals, Kaplan-Meier survival against distance with
+//! Greenwood bands).
 //!
 //! It does no I/O: finished trials go to a [`TrialSink`] (the CLI journals them to disk);
 //! summaries are typed values (the I/O crate writes the CSVs).
@@ -19,6 +20,7 @@
 //! assert!(low > 0.88 && high == 1.0);
 //! ```
 
+pub mod batch;
 pub mod claims;
 pub mod convergence;
 pub mod definition;
@@ -27,6 +29,7 @@ pub mod record;
 pub mod runner;
 pub mod stats;
 
+pub use batch::{BatchTrial, run_batch};
 pub use definition::{Configuration, Plan, Shard, SweepDefinition, describe, trial_seed};
 pub use error::SweepError;
 pub use record::{Summary, TrialRecord};
