@@ -299,11 +299,21 @@ impl RobotConfig {
         }
     }
 
+    /// The share of a control period given to the tick's bus exchanges; the rest,
+    /// [`Self::compute_budget_s`], is the controller's.
+    pub const BUS_SHARE_OF_PERIOD: f64 = 0.8;
+
     /// How long one bus exchange of a control tick may wait for its replies: the tick's read
-    /// attempts (1 + `read_retries`) and one monitor read share 80 % of the period, s.
-    /// 13.3 ms at 20 Hz with one retry.
+    /// attempts (1 + `read_retries`) and one monitor read share [`Self::BUS_SHARE_OF_PERIOD`]
+    /// (80 %) of the period, s. 13.3 ms at 20 Hz with one retry.
     pub fn attempt_timeout_s(&self) -> f64 {
-        0.8 * self.period_s() / (self.read_retries as f64 + 2.0)
+        Self::BUS_SHARE_OF_PERIOD * self.period_s() / (self.read_retries as f64 + 2.0)
+    }
+
+    /// The time a tick leaves the controller's own computation, the part of the period not
+    /// given to the bus exchanges, s: 10 ms at 20 Hz.
+    pub fn compute_budget_s(&self) -> f64 {
+        (1.0 - Self::BUS_SHARE_OF_PERIOD) * self.period_s()
     }
 
     /// Checks every value against its allowed range; errors name the dotted key.
@@ -424,6 +434,8 @@ mod tests {
         assert_eq!(config.watchdog_units(), 5);
         // 0.8 * 50 ms / 3 exchanges.
         assert!((config.attempt_timeout_s() - 0.013_333_333).abs() < 1e-9);
+        // The 20 % of the 50 ms period the bus exchanges leave the controller.
+        assert!((config.compute_budget_s() - 0.010).abs() < 1e-12);
         config.validate().unwrap();
     }
 

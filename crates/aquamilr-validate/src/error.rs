@@ -1,0 +1,51 @@
+//! The validate crate's one error type: why a configuration could not be judged at all (a
+//! failing check is not an error, it is a [`crate::Verdict::Fail`]).
+
+use aquamilr_control::ControlError;
+use aquamilr_sim::SimError;
+
+/// Why a validation could not run.
+#[derive(Debug, thiserror::Error)]
+pub enum ValidateError {
+    /// An option outside its allowed range.
+    #[error("{key} = {value} is out of range: allowed {allowed}")]
+    OutOfRange {
+        /// The option, e.g. `trials`.
+        key: &'static str,
+        /// The offending value, as given.
+        value: String,
+        /// The allowed range, in words.
+        allowed: &'static str,
+    },
+    /// The scenario and the robot file disagree on a quantity both define.
+    #[error(
+        "the scenario's {scenario_key} = {scenario_value} but the robot file's {robot_key} = \
+         {robot_value}: {advice}"
+    )]
+    Mismatch {
+        /// The scenario's key, e.g. `control.rate_hz`.
+        scenario_key: &'static str,
+        /// Its value.
+        scenario_value: f64,
+        /// The robot file's key, e.g. `rate_hz`.
+        robot_key: &'static str,
+        /// Its value.
+        robot_value: f64,
+        /// What to do.
+        advice: &'static str,
+    },
+    /// The controller could not be built from the model.
+    #[error("the controller: {0}")]
+    Controller(#[from] ControlError),
+    /// A trial could not run (e.g. no clear start pose).
+    #[error("the trial of seed {seed}: {error}")]
+    Trial {
+        /// The trial seed.
+        seed: u64,
+        /// The simulator's error.
+        error: SimError,
+    },
+    /// The worker threads could not start.
+    #[error("{0}")]
+    Threads(String),
+}

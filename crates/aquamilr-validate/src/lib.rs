@@ -1,0 +1,141 @@
+//! The check before deploying a controller on AquaMILR: the exact configuration `hardware run`
+//! would build is simulated on N seeds (in parallel, through `aquamilr-sweep`'s batch runner)
+//! and every figure is judged against the servo, the 2XL430-W250 (its facts from
+//! `aquamilr-xl430`) and the robot file, as typed [`Check`]s: PASS, WARN (the robot runs; the
+//! figure says where to look) or FAIL.
+//!
+//! It does no I/O and prints nothing: the CLI (`aquamilr validate`) prints the table and
+//! chooses the exit code. The limits and why the paper's settings pass are in the README,
+//! "Validating before deploying".
+//!
+//! ```
+//! use aquamilr_control::dynamixel::RobotConfig;
+//! use aquamilr_sim::{Model, Scenario};
+//! use aquamilr_validate::{CheckKind, Options, Verdict, validate};
+//!
+//! let scenario = Scenario::from_value(serde_json::json!({
+//!     "lattice": {"layout": "none"},
+//!     "trial": {"max_time_s": 2.0}
+//! })).unwrap();
+//! let model = Model::new(&scenario).unwrap();
+//! let options = Options { trials: 2, seed: 1, jobs: 2 };
+//! let validation = validate(&model, &RobotConfig::default(), &options).unwrap();
+//! let goals = validation.check(CheckKind::GoalPositions).unwrap();
+//! assert_eq!(goals.verdict, Verdict::Pass);
+//! assert_ne!(validation.verdict, Verdict::Fail);
+//! ```
+
+pub mod check;
+pub mod error;
+mod figures;
+pub mod options;
+pub mod servo_checks;
+
+pub use check::{Check, CheckKind, Validation, Verdict};
+pub use error::ValidateError;
+pub use options::Options;
+
+use aquamilr_control::dynamixel::RobotConfig;
+use aquamilr_sim::{Model, Scenario, TrialResult};
+use aquamilr_sweep::{BatchTrial, SweepError, run_batch};
+
+use crate::figures::{Figures, Spec, TrialFigures};
+
+/// Simulates `model` on `options.trials` seeds with the robot `robot`, and judges every figure.
+pub fn validate(model: &Model, robot: &RobotConfig, options: &Options) -> Result<Validation, ValidateError> {
+    if options.trials == 0 {
+        return Err(ValidateError::OutOfRange { key: "trials", value: "0".into(), allowed: ">= 1" });
+    }
+    if options.seed.checked_add(options.trials - 1).is_none() {
+        return Err(ValidateError::OutOfRange {
+            key: "seed",
+            value: options.seed.to_string(),
+            allowed: "seed + trials - 1 <= 2^64 - 1",
+        });
+    }
+    robot_matches_scenario(&model.scenario, robot)?;
+    let spec = Spec::new(model, robot)?;
+    let trials: Vec<BatchTrial> =
+        (0..options.trials).map(|k| BatchTrial { model: 0, seed: options.seed + k }).collect();
+    let runs =
+        run_batch(&[model], &trials, options.jobs, |_| TrialFigures::new(&spec)).map_err(trial_error)?;
+    let (results, trial_figures): (Vec<TrialResult>, Vec<TrialFigures>) = runs.into_iter().unzip();
+    let figures = Figures::pooled(&spec, trial_figures.iter().map(|trial| &trial.figures));
+
+    let mut checks =
+        vec![servo_checks::cable_speed(&figures, model, robot), servo_checks::stall_time(&figures, model)];
+    checks.extend(servo_checks::time_above_thresholds(&figures, model));
+    checks.push(servo_checks::motor_failures(&results));
+    checks.push(servo_checks::g_range(&figures, model, &spec));
+    checks.push(servo_checks::encoder_range(&figures, robot));
+    checks.push(servo_checks::compute_time(&figures, robot));
+    Ok(Validation::new(
+        model.scenario.name.clone(),
+        describe_controller(model),
+        options.seed,
+        options.trials,
+        checks,
+    ))
+}
+
+fn trial_error(error: SweepError) -> ValidateError {
+    match error {
+        SweepError::Trial { seed, error, .. } => ValidateError::Trial { seed, error },
+        other => ValidateError::Threads(other.to_string()),
+    }
+}
+
+/// The quantities both the scenario and the robot file define must agree: the control rate and
+/// the pulley radius. (The same rule is also checked by `hardware run` and the sim-bus.)
+fn robot_matches_scenario(scenario: &Scenario, robot: &RobotConfig) -> Result<(), ValidateError> {
+    let shared = [
+        ("control.rate_hz", scenario.control.rate_hz, "rate_hz", robot.rate_hz, "make them equal"),
+        (
+            "servo.pulley_radius_mm",
+            scenario.servo.pulley_radius_mm,
+            "pulley_radius_mm",
+            robot.pulley_radius_mm,
+            "the simulated pulleys must be the robot's; make them equal",
+        ),
+    ];
+    for (scenario_key, scenario_value, robot_key, robot_value, advice) in shared {
+        if (scenario_value - robot_value).abs() > 1e-9 {
+            return Err(ValidateError::Mismatch {
+                scenario_key,
+                scenario_value,
+                robot_key,
+                robot_value,
+                advice,
+            });
+        }
+    }
+    Ok(())
+}
+
+/// The controller in one line: gait, compliance (fixed G, or eq. 4's feedback with its
+/// constants) and rate.
+pub fn describe_controller(model: &Model) -> String {
+    let scenario = &model.scenario;
+    let gait = &scenario.gait;
+    let compliance = &scenario.compliance;
+    let g = compliance.g.per_joint();
+    let g_text = if g.iter().all(|&value| value == g[0]) { format!("{}", g[0]) } else { format!("{g:?}") };
+    let compliance_text = if compliance.feedback {
+        format!(
+            "base G {g_text} with eq. 4 feedback (thresholds {:?} of stall, step {}, hold {} s, load {})",
+            compliance.thresholds,
+            compliance.step,
+            compliance.hold_s,
+            serde_json::to_value(compliance.load_signal)
+                .ok()
+                .and_then(|name| name.as_str().map(String::from))
+                .unwrap_or_default()
+        )
+    } else {
+        format!("fixed G {g_text}")
+    };
+    format!(
+        "A {} deg, xi {}, omega {} Hz, {compliance_text}, {} Hz",
+        gait.amplitude_deg, gait.spatial_freq, gait.temporal_freq_hz, scenario.control.rate_hz
+    )
+}
