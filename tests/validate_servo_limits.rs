@@ -19,7 +19,7 @@ use validate_support::{model, scenario_path};
 const NO_LOAD_M_S: f64 = 57.0 / 60.0 * std::f64::consts::TAU * 4.76e-3;
 
 fn options(trials: u64) -> Options {
-    Options { trials, seed: 1, jobs: 2 }
+    Options { trials, seed: 1, jobs: 2, ..Options::default() }
 }
 
 /// The regular lattice with `sets`, validated on `trials` seeds against the lab's robot.
@@ -42,8 +42,9 @@ fn verdict(validation: &Validation, kind: CheckKind) -> Verdict {
 fn the_papers_reference_gait_does_not_fail() {
     let validation = regular_lattice(&[], 4);
     assert_ne!(validation.verdict, Verdict::Fail, "{validation:#?}");
-    // The servo checks: speed, stall, three thresholds, motor failures, G, goals, compute time.
-    assert_eq!(validation.checks.len(), 9, "{validation:#?}");
+    // Speed, stall, three thresholds, motor failures, jams, timeouts, G, goals, compute time,
+    // traversal (open loop: no saturation, no baseline).
+    assert_eq!(validation.checks.len(), 12, "{validation:#?}");
     let speed = reel_in(&validation, Verdict::Pass);
     // l0 A 2 pi omega at 0.05 Hz: 0.73 mm/deg x 55 deg x 0.314 /s = 12.6 mm/s.
     assert!((speed.value - 12.6e-3).abs() < 0.2e-3, "{speed:?}");
@@ -119,8 +120,12 @@ fn the_result_does_not_depend_on_the_number_of_threads() {
     let sets = ["compliance.feedback=true", "trial.max_time_s=20"];
     let random = model("random_lattice.json", &sets);
     let without_times = |jobs| {
-        let mut validation =
-            validate(&random, &RobotConfig::default(), &Options { trials: 3, seed: 4, jobs }).unwrap();
+        let mut validation = validate(
+            &random,
+            &RobotConfig::default(),
+            &Options { trials: 3, seed: 4, jobs, ..Options::default() },
+        )
+        .unwrap();
         validation.checks.retain(|check| check.kind != CheckKind::ComputeTime);
         validation.deciding.retain(|name| name != "controller compute time");
         validation

@@ -53,6 +53,38 @@ pub enum CheckKind {
     GoalPositions,
     /// The controller's own time per tick at the 99.9 % quantile; value in s.
     ComputeTime,
+    /// Trials that ended jammed; value: their count.
+    Jams,
+    /// Trials that reached `trial.max_time_s` without traversing or jamming; value: their count.
+    Timeouts,
+    /// Joint ticks at which a feedback controller's G sat at eq. 4's ceiling; value: their share
+    /// (0..=1).
+    Saturation,
+    /// Trials that traversed the lattice; value: their share (0..=1).
+    Traversal,
+    /// The traversal rate against the baseline's on the same seeds; value: the baseline's rate
+    /// (0..=1).
+    Baseline,
+}
+
+impl CheckKind {
+    /// The check's name in the table (a threshold's is `time above 0.5 T`).
+    pub fn name(self) -> String {
+        match self {
+            CheckKind::ReelInSpeed => "reel-in speed of a pulling cable".into(),
+            CheckKind::PeakTorque => "peak servo torque".into(),
+            CheckKind::TimeAbove { threshold } => format!("time above {threshold} T"),
+            CheckKind::MotorFailures => "motor failures".into(),
+            CheckKind::GRange => "G range".into(),
+            CheckKind::GoalPositions => "goal positions".into(),
+            CheckKind::ComputeTime => "controller compute time".into(),
+            CheckKind::Jams => "jams".into(),
+            CheckKind::Timeouts => "timeouts".into(),
+            CheckKind::Saturation => "G at its ceiling".into(),
+            CheckKind::Traversal => "traversal rate".into(),
+            CheckKind::Baseline => "traversal against the baseline".into(),
+        }
+    }
 }
 
 /// One row of the table.
@@ -75,6 +107,49 @@ pub struct Check {
     pub reason: String,
 }
 
+impl Check {
+    /// The check of `kind` (its name from the kind) with its figure, value, limit and
+    /// `(verdict, reason)`.
+    pub fn new(
+        kind: CheckKind,
+        figure: String,
+        value: f64,
+        limit: String,
+        judged: (Verdict, String),
+    ) -> Self {
+        let (verdict, reason) = judged;
+        Self { kind, name: kind.name(), figure, value, limit, verdict, reason }
+    }
+}
+
+/// A check the validation did not make, and why (e.g. no baseline for a fixed-G controller).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Skipped {
+    /// The check not made.
+    pub kind: CheckKind,
+    /// Its name in the table.
+    pub name: String,
+    /// Why it was not made.
+    pub reason: String,
+}
+
+/// How many of a set of trials traversed, with the Wilson 95 % interval of the rate.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TraversalRate {
+    /// Trials that traversed.
+    pub traversed: u64,
+    /// Trials run.
+    pub trials: u64,
+    /// `traversed / trials`.
+    pub rate: f64,
+    /// Wilson 95 % interval of the rate, low end.
+    pub low: f64,
+    /// Wilson 95 % interval of the rate, high end.
+    pub high: f64,
+}
+
 /// The typed result of a validation: every check, and the verdict they add up to.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -87,8 +162,14 @@ pub struct Validation {
     pub first_seed: u64,
     /// Simulated trials.
     pub trials: u64,
+    /// The controller's traversal rate.
+    pub traversal: TraversalRate,
+    /// The baseline's traversal rate on the same seeds, if one was run.
+    pub baseline: Option<TraversalRate>,
     /// Every check, in table order.
     pub checks: Vec<Check>,
+    /// The checks not made, and why.
+    pub skipped: Vec<Skipped>,
     /// The gravest verdict of any check: exit 0 unless FAIL.
     pub verdict: Verdict,
     /// The names of the checks that decided the verdict, in table order: the failing ones, or
@@ -96,21 +177,15 @@ pub struct Validation {
     pub deciding: Vec<String>,
 }
 
-impl Validation {
-    /// The verdict of `checks` and the checks that decided it.
-    pub(crate) fn new(
-        scenario: String,
-        controller: String,
-        first_seed: u64,
-        trials: u64,
-        checks: Vec<Check>,
-    ) -> Self {
-        let verdict = checks.iter().map(|check| check.verdict).max().unwrap_or(Verdict::Pass);
-        let deciding =
-            checks.iter().filter(|check| check.verdict == verdict).map(|check| check.name.clone()).collect();
-        Self { scenario, controller, first_seed, trials, checks, verdict, deciding }
-    }
+/// The verdict of `checks` (the gravest) and the names of the checks that decided it.
+pub(crate) fn decide(checks: &[Check]) -> (Verdict, Vec<String>) {
+    let verdict = checks.iter().map(|check| check.verdict).max().unwrap_or(Verdict::Pass);
+    let deciding =
+        checks.iter().filter(|check| check.verdict == verdict).map(|check| check.name.clone()).collect();
+    (verdict, deciding)
+}
 
+impl Validation {
     /// The first check of `kind`, if the validation made one.
     pub fn check(&self, kind: CheckKind) -> Option<&Check> {
         self.checks.iter().find(|check| check.kind == kind)
@@ -139,9 +214,9 @@ mod tests {
     }
 
     fn deciding(verdicts: &[Verdict]) -> (Verdict, Vec<String>) {
-        let checks = verdicts.iter().enumerate().map(|(k, &v)| check(&format!("c{k}"), v)).collect();
-        let validation = Validation::new("s".into(), "c".into(), 1, 1, checks);
-        (validation.verdict, validation.deciding)
+        let checks: Vec<Check> =
+            verdicts.iter().enumerate().map(|(k, &v)| check(&format!("c{k}"), v)).collect();
+        decide(&checks)
     }
 
     #[test]

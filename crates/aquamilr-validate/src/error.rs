@@ -34,14 +34,19 @@ pub enum ValidateError {
         /// What to do.
         advice: &'static str,
     },
+    /// The baseline's scenario (feedback off) could not be built.
+    #[error("the baseline (feedback off): {0}")]
+    Baseline(SimError),
     /// The controller could not be built from the model.
     #[error("the controller: {0}")]
     Controller(#[from] ControlError),
     /// A trial could not run (e.g. no clear start pose).
-    #[error("the trial of seed {seed}: {error}")]
+    #[error("the {}trial of seed {seed}: {error}", if *baseline { "baseline's " } else { "" })]
     Trial {
         /// The trial seed.
         seed: u64,
+        /// Whether it was a trial of the baseline.
+        baseline: bool,
         /// The simulator's error.
         error: SimError,
     },

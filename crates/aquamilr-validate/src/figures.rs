@@ -55,9 +55,9 @@ pub(crate) struct Spec {
     /// The torque fractions of stall whose time is counted: [`STALL_FRACTION`], then eq. 4's
     /// thresholds in order.
     torque_fractions: Vec<f64>,
-    /// Eq. 4's ceiling: the highest base G plus one step per threshold (the base without
-    /// feedback).
-    pub(crate) g_ceiling: f64,
+    /// Eq. 4's ceiling of each joint: its base G plus one step per threshold (the base
+    /// without feedback).
+    pub(crate) g_ceiling: [f64; JOINT_COUNT],
     /// Every servo as the backend maps goals to Goal Position, by joint and side.
     servos: [CablePair<CableServo>; JOINT_COUNT],
     /// The controller as the model builds it, at rest.
@@ -67,11 +67,9 @@ pub(crate) struct Spec {
 impl Spec {
     pub(crate) fn new(model: &Model, robot: &RobotConfig) -> Result<Self, ValidateError> {
         let compliance = &model.scenario.compliance;
-        let base = compliance.g.per_joint();
-        let mut g_ceiling = base.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-        if compliance.feedback {
-            g_ceiling += compliance.step * compliance.thresholds.len() as f64;
-        }
+        let reach =
+            if compliance.feedback { compliance.step * compliance.thresholds.len() as f64 } else { 0.0 };
+        let g_ceiling = compliance.g.per_joint().map(|base| base + reach);
         let geometry = model.geometry;
         Ok(Self {
             stall_nm: model.servo.stall_torque_nm,
@@ -109,7 +107,7 @@ pub(crate) struct Figures {
     pub(crate) g_lowest: f64,
     /// Highest G of any joint.
     pub(crate) g_highest: f64,
-    /// Joint ticks at or above the spec's G ceiling.
+    /// Joint ticks at or above the joint's G ceiling.
     pub(crate) joint_ticks_at_g_ceiling: usize,
     /// Lowest Goal Position, ticks, and the servo ID first sent it.
     pub(crate) goal_lowest: (i32, u8),
@@ -251,7 +249,7 @@ impl<'a> TrialFigures<'a> {
             let g = tick.g[joint];
             figures.g_lowest = figures.g_lowest.min(g);
             figures.g_highest = figures.g_highest.max(g);
-            if g >= spec.g_ceiling - 1e-9 {
+            if g >= spec.g_ceiling[joint] - 1e-9 {
                 figures.joint_ticks_at_g_ceiling += 1;
             }
         }

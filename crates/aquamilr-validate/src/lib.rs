@@ -18,11 +18,14 @@
 //!     "trial": {"max_time_s": 2.0}
 //! })).unwrap();
 //! let model = Model::new(&scenario).unwrap();
-//! let options = Options { trials: 2, seed: 1, jobs: 2 };
+//! let options = Options { trials: 2, seed: 1, jobs: 2, ..Options::default() };
 //! let validation = validate(&model, &RobotConfig::default(), &options).unwrap();
 //! let goals = validation.check(CheckKind::GoalPositions).unwrap();
 //! assert_eq!(goals.verdict, Verdict::Pass);
-//! assert_ne!(validation.verdict, Verdict::Fail);
+//! // Two seconds of swimming get no trial out of a 2 m arena: the task is not done.
+//! assert_eq!(validation.traversal.traversed, 0);
+//! assert_eq!(validation.verdict, Verdict::Fail);
+//! assert_eq!(validation.deciding, ["timeouts", "traversal rate"]);
 //! ```
 
 pub mod check;
@@ -30,19 +33,74 @@ pub mod error;
 mod figures;
 pub mod options;
 pub mod servo_checks;
+pub mod task_checks;
 
-pub use check::{Check, CheckKind, Validation, Verdict};
+pub use check::{Check, CheckKind, Skipped, TraversalRate, Validation, Verdict};
 pub use error::ValidateError;
-pub use options::Options;
+pub use options::{Baseline, Options};
 
 use aquamilr_control::dynamixel::RobotConfig;
 use aquamilr_sim::{Model, Scenario, TrialResult};
 use aquamilr_sweep::{BatchTrial, SweepError, run_batch};
 
+use crate::check::decide;
 use crate::figures::{Figures, Spec, TrialFigures};
 
-/// Simulates `model` on `options.trials` seeds with the robot `robot`, and judges every figure.
+/// Simulates `model` on `options.trials` seeds with the robot `robot` (and its baseline on the
+/// same seeds), and judges every figure.
 pub fn validate(model: &Model, robot: &RobotConfig, options: &Options) -> Result<Validation, ValidateError> {
+    check_options(options)?;
+    robot_matches_scenario(&model.scenario, robot)?;
+    let spec = Spec::new(model, robot)?;
+    let (baseline, mut skipped) = baseline(model, options.baseline)?;
+    let models: Vec<&Model> = std::iter::once(model).chain(baseline.as_ref()).collect();
+    let trials: Vec<BatchTrial> = (0..models.len())
+        .flat_map(|index| {
+            (0..options.trials).map(move |k| BatchTrial { model: index, seed: options.seed + k })
+        })
+        .collect();
+    let runs =
+        run_batch(&models, &trials, options.jobs, |_| TrialFigures::new(&spec)).map_err(trial_error)?;
+    let (mut results, trial_figures): (Vec<TrialResult>, Vec<TrialFigures>) = runs.into_iter().unzip();
+    let baseline_results = results.split_off(options.trials as usize);
+    let figures = Figures::pooled(&spec, trial_figures[..results.len()].iter().map(|trial| &trial.figures));
+    let traversal = task_checks::traversal_rate(&results);
+    let baseline = baseline.is_some().then(|| task_checks::traversal_rate(&baseline_results));
+
+    let mut checks =
+        vec![servo_checks::cable_speed(&figures, model, robot), servo_checks::stall_time(&figures, model)];
+    checks.extend(servo_checks::time_above_thresholds(&figures, model));
+    checks.push(servo_checks::motor_failures(&results));
+    checks.push(task_checks::ending(&results, CheckKind::Jams));
+    checks.push(task_checks::ending(&results, CheckKind::Timeouts));
+    checks.push(servo_checks::g_range(&figures, model, &spec));
+    if model.scenario.compliance.feedback {
+        checks.push(task_checks::saturation(&figures, &spec, options.saturation_limit));
+    } else {
+        skipped.insert(0, skip(CheckKind::Saturation, "fixed G: no feedback controller to saturate"));
+    }
+    checks.push(servo_checks::encoder_range(&figures, robot));
+    checks.push(servo_checks::compute_time(&figures, robot));
+    checks.push(task_checks::traversal(&traversal));
+    if let Some(baseline) = &baseline {
+        checks.push(task_checks::against_baseline(&traversal, baseline, &base_g_text(model)));
+    }
+    let (verdict, deciding) = decide(&checks);
+    Ok(Validation {
+        scenario: model.scenario.name.clone(),
+        controller: describe_controller(model),
+        first_seed: options.seed,
+        trials: options.trials,
+        traversal,
+        baseline,
+        checks,
+        skipped,
+        verdict,
+        deciding,
+    })
+}
+
+fn check_options(options: &Options) -> Result<(), ValidateError> {
     if options.trials == 0 {
         return Err(ValidateError::OutOfRange { key: "trials", value: "0".into(), allowed: ">= 1" });
     }
@@ -53,36 +111,50 @@ pub fn validate(model: &Model, robot: &RobotConfig, options: &Options) -> Result
             allowed: "seed + trials - 1 <= 2^64 - 1",
         });
     }
-    robot_matches_scenario(&model.scenario, robot)?;
-    let spec = Spec::new(model, robot)?;
-    let trials: Vec<BatchTrial> =
-        (0..options.trials).map(|k| BatchTrial { model: 0, seed: options.seed + k }).collect();
-    let runs =
-        run_batch(&[model], &trials, options.jobs, |_| TrialFigures::new(&spec)).map_err(trial_error)?;
-    let (results, trial_figures): (Vec<TrialResult>, Vec<TrialFigures>) = runs.into_iter().unzip();
-    let figures = Figures::pooled(&spec, trial_figures.iter().map(|trial| &trial.figures));
+    if !(0.0..=1.0).contains(&options.saturation_limit) {
+        return Err(ValidateError::OutOfRange {
+            key: "saturation_limit",
+            value: options.saturation_limit.to_string(),
+            allowed: "in [0, 1] (a share of joint ticks)",
+        });
+    }
+    Ok(())
+}
 
-    let mut checks =
-        vec![servo_checks::cable_speed(&figures, model, robot), servo_checks::stall_time(&figures, model)];
-    checks.extend(servo_checks::time_above_thresholds(&figures, model));
-    checks.push(servo_checks::motor_failures(&results));
-    checks.push(servo_checks::g_range(&figures, model, &spec));
-    checks.push(servo_checks::encoder_range(&figures, robot));
-    checks.push(servo_checks::compute_time(&figures, robot));
-    Ok(Validation::new(
-        model.scenario.name.clone(),
-        describe_controller(model),
-        options.seed,
-        options.trials,
-        checks,
-    ))
+fn skip(kind: CheckKind, reason: &str) -> Skipped {
+    Skipped { kind, name: kind.name(), reason: reason.into() }
+}
+
+/// The baseline's model (the scenario with feedback off, at its base G) if there is one to
+/// run, and otherwise why not.
+fn baseline(model: &Model, baseline: Baseline) -> Result<(Option<Model>, Vec<Skipped>), ValidateError> {
+    let reason = match baseline {
+        Baseline::None => "not asked for (baseline none)",
+        Baseline::FixedG if !model.scenario.compliance.feedback => {
+            "feedback is off: the controller is its own baseline"
+        }
+        Baseline::FixedG => {
+            let mut scenario = model.scenario.clone();
+            scenario.compliance.feedback = false;
+            return Ok((Some(Model::new(&scenario).map_err(ValidateError::Baseline)?), Vec::new()));
+        }
+    };
+    Ok((None, vec![skip(CheckKind::Baseline, reason)]))
 }
 
 fn trial_error(error: SweepError) -> ValidateError {
     match error {
-        SweepError::Trial { seed, error, .. } => ValidateError::Trial { seed, error },
+        SweepError::Trial { configuration, seed, error, .. } => {
+            ValidateError::Trial { seed, baseline: configuration == 1, error }
+        }
         other => ValidateError::Threads(other.to_string()),
     }
+}
+
+/// `1`, or every joint's base G as `[1.0, 1.2, ...]`.
+fn base_g_text(model: &Model) -> String {
+    let g = model.scenario.compliance.g.per_joint();
+    if g.iter().all(|&value| value == g[0]) { format!("{}", g[0]) } else { format!("{g:?}") }
 }
 
 /// The quantities both the scenario and the robot file define must agree: the control rate and
@@ -118,8 +190,7 @@ pub fn describe_controller(model: &Model) -> String {
     let scenario = &model.scenario;
     let gait = &scenario.gait;
     let compliance = &scenario.compliance;
-    let g = compliance.g.per_joint();
-    let g_text = if g.iter().all(|&value| value == g[0]) { format!("{}", g[0]) } else { format!("{g:?}") };
+    let g_text = base_g_text(model);
     let compliance_text = if compliance.feedback {
         format!(
             "base G {g_text} with eq. 4 feedback (thresholds {:?} of stall, step {}, hold {} s, load {})",

@@ -1,4 +1,20 @@
-//! How a validation runs: how many trials, from which seed, on how many threads.
+//! How a validation runs: how many trials, from which seed, on how many threads, against which
+//! baseline, and how much saturation of G it allows.
+
+use serde::{Deserialize, Serialize};
+
+/// What the controller's traversal rate is compared with.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Baseline {
+    /// The same scenario with feedback off, at the base G, on the same seeds: the open-loop
+    /// gait the feedback controller is meant to improve on. No baseline when feedback is off
+    /// already (the controller is its own baseline).
+    #[default]
+    FixedG,
+    /// No comparison (`--baseline none`).
+    None,
+}
 
 /// The options of a validation.
 #[derive(Clone, Debug, PartialEq)]
@@ -10,10 +26,22 @@ pub struct Options {
     /// Worker threads (>= 1; 0 is taken as 1). The result does not depend on it. Default: every
     /// core.
     pub jobs: usize,
+    /// What the traversal rate is compared with. Default: feedback off at the base G.
+    pub baseline: Baseline,
+    /// The largest share of joint ticks a feedback controller's G may spend at eq. 4's ceiling,
+    /// in [0, 1]; above it the saturation check fails: a controller pinned at its maximum is
+    /// not a controller. Default 0.5.
+    pub saturation_limit: f64,
 }
 
 impl Default for Options {
     fn default() -> Self {
-        Self { trials: 20, seed: 1, jobs: std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1) }
+        Self {
+            trials: 20,
+            seed: 1,
+            jobs: std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1),
+            baseline: Baseline::FixedG,
+            saturation_limit: 0.5,
+        }
     }
 }

@@ -8,6 +8,7 @@ use aquamilr_xl430::{CONTINUOUS_TORQUE_FRACTION, VELOCITY_UNIT_RPM};
 
 use crate::check::{Check, CheckKind, Verdict};
 use crate::figures::{Figures, ServoPlace, Spec};
+use crate::task_checks::{count, outcome_counts};
 
 /// The share of trials ending in an overload shutdown above which validate fails: a servo that
 /// trips in one trial of twenty is a warning; one that trips in more than one of ten is a FAIL.
@@ -53,7 +54,7 @@ pub(crate) fn cable_speed(figures: &Figures, model: &Model, robot: &RobotConfig)
     } else {
         no_load
     };
-    let (verdict, reason) = if pulling_m_s <= limit_m_s {
+    let judged = if pulling_m_s <= limit_m_s {
         (Verdict::Pass, "the servos keep up with every pulling cable".to_string())
     } else if pulling_m_s <= CABLE_SPEED_FAIL_FACTOR * limit_m_s {
         (Verdict::Warn, "the servo lags: the joint falls short of the template's curvature".to_string())
@@ -65,23 +66,21 @@ pub(crate) fn cable_speed(figures: &Figures, model: &Model, robot: &RobotConfig)
             ),
         )
     };
-    Check {
-        kind: CheckKind::ReelInSpeed,
-        name: "reel-in speed of a pulling cable".into(),
-        figure: format!(
+    Check::new(
+        CheckKind::ReelInSpeed,
+        format!(
             "{:.1} mm/s{}; any goal {:.1} mm/s, not judged",
             pulling_m_s * 1e3,
             at_place(pulling_at),
             figures.any_goal_m_s * 1e3
         ),
-        value: pulling_m_s,
-        limit: format!(
+        pulling_m_s,
+        format!(
             "<= {:.1} mm/s ({limit_source}); WARN up to {CABLE_SPEED_FAIL_FACTOR}x: the servo lags",
             limit_m_s * 1e3
         ),
-        verdict,
-        reason,
-    }
+        judged,
+    )
 }
 
 /// Time above a torque fraction theta is allowed while it alone stays within the thermal budget
@@ -105,25 +104,22 @@ pub(crate) fn stall_time(figures: &Figures, model: &Model) -> Check {
     let peak_nm = figures.peak_torque_nm;
     let (share, worst) = figures.worst_share_above(0);
     let allowed = allowed_share(STALL_FRACTION);
-    let (verdict, reason) = thermal(share, allowed);
-    Check {
-        kind: CheckKind::PeakTorque,
-        name: "peak servo torque".into(),
-        figure: format!(
+    Check::new(
+        CheckKind::PeakTorque,
+        format!(
             "peak {peak_nm:.2} N m = {:.0} % of stall; at stall {:.2} % of the time{}",
             100.0 * peak_nm / stall_nm,
             100.0 * share,
             at_place(worst)
         ),
-        value: share,
-        limit: format!(
+        share,
+        format!(
             "at stall (>= {:.0} % of {stall_nm} N m) <= {:.1} %",
             100.0 * STALL_FRACTION,
             100.0 * allowed
         ),
-        verdict,
-        reason,
-    }
+        thermal(share, allowed),
+    )
 }
 
 /// Time each servo spends above each of eq. 4's thresholds, worst servo.
@@ -136,40 +132,22 @@ pub(crate) fn time_above_thresholds(figures: &Figures, model: &Model) -> Vec<Che
             // Fraction 0 of the figures is the stall's; the thresholds follow in order.
             let (share, worst) = figures.worst_share_above(index + 1);
             let allowed = allowed_share(threshold);
-            let (verdict, reason) = thermal(share, allowed);
-            Check {
-                kind: CheckKind::TimeAbove { threshold },
-                name: format!("time above {threshold} T"),
-                figure: format!("{:.2} %{}", 100.0 * share, at_place(worst)),
-                value: share,
-                limit: format!("<= {:.1} % = (0.2 / {threshold})^2", 100.0 * allowed),
-                verdict,
-                reason,
-            }
+            Check::new(
+                CheckKind::TimeAbove { threshold },
+                format!("{:.2} %{}", 100.0 * share, at_place(worst)),
+                share,
+                format!("<= {:.1} % = (0.2 / {threshold})^2", 100.0 * allowed),
+                thermal(share, allowed),
+            )
         })
         .collect()
-}
-
-/// How many of `results` ended in `outcome`.
-pub(crate) fn count(results: &[TrialResult], outcome: Outcome) -> usize {
-    results.iter().filter(|result| result.outcome == outcome).count()
-}
-
-/// Every outcome that happened, with its count: `16 traversed, 1 jammed, 3 motor_failure`.
-pub(crate) fn outcome_counts(results: &[TrialResult]) -> String {
-    let outcomes: Vec<String> = Outcome::ALL
-        .iter()
-        .filter(|&&outcome| count(results, outcome) > 0)
-        .map(|&outcome| format!("{} {}", count(results, outcome), outcome.name()))
-        .collect();
-    outcomes.join(", ")
 }
 
 /// Trials that ended with a servo shut down by its overload timer.
 pub(crate) fn motor_failures(results: &[TrialResult]) -> Check {
     let failures = count(results, Outcome::MotorFailure);
     let share = failures as f64 / results.len().max(1) as f64;
-    let (verdict, reason) = if failures == 0 {
+    let judged = if failures == 0 {
         (Verdict::Pass, "no servo tripped".to_string())
     } else if share <= MOTOR_FAILURE_FAIL_SHARE {
         (Verdict::Warn, "a servo tripped its overload shutdown in a few trials".to_string())
@@ -182,48 +160,36 @@ pub(crate) fn motor_failures(results: &[TrialResult]) -> Check {
             ),
         )
     };
-    Check {
-        kind: CheckKind::MotorFailures,
-        name: "motor failures".into(),
-        figure: format!("{failures} of {} trials ({})", results.len(), outcome_counts(results)),
-        value: failures as f64,
-        limit: format!(
+    Check::new(
+        CheckKind::MotorFailures,
+        format!("{failures} of {} trials ({})", results.len(), outcome_counts(results)),
+        failures as f64,
+        format!(
             "0 (stall past servo.overload_time_s); WARN up to {:.0} % of trials",
             100.0 * MOTOR_FAILURE_FAIL_SHARE
         ),
-        verdict,
-        reason,
-    }
+        judged,
+    )
 }
 
 /// G stays in the range the controller is defined for: from the base G up to eq. 4's ceiling
 /// (base + step per threshold), inside compliance.g's [0, 10].
 pub(crate) fn g_range(figures: &Figures, model: &Model, spec: &Spec) -> Check {
-    let compliance = &model.scenario.compliance;
-    let floor = compliance.g.per_joint().iter().copied().fold(f64::INFINITY, f64::min);
-    let ceiling = spec.g_ceiling;
+    let floor = model.scenario.compliance.g.per_joint().iter().copied().fold(f64::INFINITY, f64::min);
+    let ceiling = spec.g_ceiling.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     let (lowest, highest) = (figures.g_lowest, figures.g_highest);
-    let at_ceiling = figures.joint_ticks_at_g_ceiling as f64
-        / (figures.ticks * aquamilr_control::JOINT_COUNT).max(1) as f64;
-    let figure = if compliance.feedback {
-        format!("{lowest}..{highest}; at {ceiling} {:.0} % of joint ticks", 100.0 * at_ceiling)
-    } else {
-        format!("{lowest}..{highest}")
-    };
     let inside = lowest >= floor.max(0.0) - 1e-9 && highest <= ceiling.min(10.0) + 1e-9;
-    Check {
-        kind: CheckKind::GRange,
-        name: "G range".into(),
-        figure,
-        value: highest,
-        limit: format!("within [{}, {}], eq. 4's reach", floor.max(0.0), ceiling.min(10.0)),
-        verdict: Verdict::passing(inside),
-        reason: if inside {
-            "G stays where the controller is defined".into()
+    Check::new(
+        CheckKind::GRange,
+        format!("{lowest}..{highest}"),
+        highest,
+        format!("within [{}, {}], eq. 4's reach", floor.max(0.0), ceiling.min(10.0)),
+        if inside {
+            (Verdict::Pass, "G stays where the controller is defined".into())
         } else {
-            "G leaves the range the controller is defined for".into()
+            (Verdict::Fail, "G leaves the range the controller is defined for".into())
         },
-    }
+    )
 }
 
 /// Every commanded goal converted to Goal Position as the backend converts it (the robot file's
@@ -232,19 +198,17 @@ pub(crate) fn encoder_range(figures: &Figures, robot: &RobotConfig) -> Check {
     let ((lowest, lowest_id), (highest, highest_id)) = (figures.goal_lowest, figures.goal_highest);
     let (low, high) = robot.encoder_range_ticks();
     let outside = (low - lowest).max(highest - high).max(0);
-    Check {
-        kind: CheckKind::GoalPositions,
-        name: "goal positions".into(),
-        figure: format!("{lowest} (ID {lowest_id}) .. {highest} (ID {highest_id}) ticks"),
-        value: f64::from(outside),
-        limit: format!("within {low}..={high} (operating_mode {})", robot.operating_mode),
-        verdict: Verdict::passing(outside == 0),
-        reason: if outside == 0 {
-            "every goal fits the encoder's range".into()
+    Check::new(
+        CheckKind::GoalPositions,
+        format!("{lowest} (ID {lowest_id}) .. {highest} (ID {highest_id}) ticks"),
+        f64::from(outside),
+        format!("within {low}..={high} (operating_mode {})", robot.operating_mode),
+        if outside == 0 {
+            (Verdict::Pass, "every goal fits the encoder's range".into())
         } else {
-            "the backend would clamp the goals and cut the gait short".into()
+            (Verdict::Fail, "the backend would clamp the goals and cut the gait short".into())
         },
-    }
+    )
 }
 
 /// The controller's own time per tick, measured by replaying every simulated tick's reading
@@ -258,29 +222,26 @@ pub(crate) fn compute_time(figures: &Figures, robot: &RobotConfig) -> Check {
     let mean_s = times_s.iter().sum::<f64>() / times_s.len().max(1) as f64;
     let judged_s = quantile(COMPUTE_QUANTILE);
     let budget_s = robot.compute_budget_s();
-    let within = judged_s <= budget_s;
-    Check {
-        kind: CheckKind::ComputeTime,
-        name: "controller compute time".into(),
-        figure: format!(
+    Check::new(
+        CheckKind::ComputeTime,
+        format!(
             "mean {:.1} us, 99.9 % {:.1} us, max {:.1} us over {} ticks",
             mean_s * 1e6,
             judged_s * 1e6,
             quantile(1.0) * 1e6,
             times_s.len()
         ),
-        value: judged_s,
-        limit: format!(
+        judged_s,
+        format!(
             "99.9 % <= {:.1} ms ({:.0} % of the {:.0} ms period)",
             budget_s * 1e3,
             100.0 * budget_s / robot.period_s(),
             robot.period_s() * 1e3
         ),
-        verdict: Verdict::passing(within),
-        reason: if within {
-            "the controller fits the time the bus exchanges leave it".into()
+        if judged_s <= budget_s {
+            (Verdict::Pass, "the controller fits the time the bus exchanges leave it".into())
         } else {
-            "the controller would overrun the time the bus exchanges leave it".into()
+            (Verdict::Fail, "the controller would overrun the time the bus exchanges leave it".into())
         },
-    }
+    )
 }
