@@ -73,7 +73,7 @@ pub struct Overrun {
 }
 
 /// How the loop ended.
-#[derive(Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub enum LoopEnd<P, S> {
     /// Every tick of the schedule's duration ran.
     Completed,
@@ -89,7 +89,7 @@ pub enum LoopEnd<P, S> {
         /// Its scheduled time, s.
         t_s: f64,
         /// Why.
-        error: P,
+        cause: P,
     },
     /// The sink failed on tick `tick`.
     SinkFailed {
@@ -135,15 +135,15 @@ pub fn run<P: Plant, S: Sink>(
             break LoopEnd::Completed;
         }
         if let Err(error) = plant.advance_to(origin_s + t_s) {
-            break LoopEnd::Faulted { tick, t_s, error };
+            break LoopEnd::Faulted { tick, t_s, cause: error };
         }
         let reading = match plant.read() {
             Ok(reading) => reading,
-            Err(error) => break LoopEnd::Faulted { tick, t_s, error },
+            Err(cause) => break LoopEnd::Faulted { tick, t_s, cause },
         };
         let decision = controller.tick(t_s, &reading);
         if let Err(error) = plant.command(&decision.goals_m) {
-            break LoopEnd::Faulted { tick, t_s, error };
+            break LoopEnd::Faulted { tick, t_s, cause: error };
         }
         let finished_s = plant.now_s() - origin_s;
         let deadline_s = schedule.time_s(tick + 1);
@@ -299,7 +299,7 @@ mod tests {
         let report = run(&mut controller(), &mut failing, TEN_HZ_FOR_HALF_A_SECOND, &mut ticks);
         assert_eq!(
             report.end,
-            LoopEnd::Faulted { tick: 3, t_s: 0.30000000000000004, error: "servo 3 is gone".to_string() }
+            LoopEnd::Faulted { tick: 3, t_s: 0.30000000000000004, cause: "servo 3 is gone".to_string() }
         );
         assert_eq!(ticks.len(), 3, "the failed tick is not recorded");
     }

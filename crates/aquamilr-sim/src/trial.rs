@@ -241,7 +241,7 @@ where
     let t_s = schedule.time_s(report.ticks_run);
     match report.end {
         LoopEnd::SinkFailed { error, .. } => return Err(SimError::Sink(error.to_string())),
-        LoopEnd::Faulted { error, .. } => match error {},
+        LoopEnd::Faulted { cause, .. } => match cause {},
         LoopEnd::Completed | LoopEnd::Stopped { .. } => {}
     }
     let Some((outcome, duration_s, end)) = judge.decided else {

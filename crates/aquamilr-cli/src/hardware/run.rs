@@ -5,10 +5,11 @@ use std::path::{Path, PathBuf};
 use std::time::{SystemTime, UNIX_EPOCH};
 
 use anyhow::Context;
-use aquamilr_control::Controller;
+use aquamilr_control::dynamixel::slots::joint_side;
 use aquamilr_control::dynamixel::{
-    DynamixelRobot, ReplyTally, RobotConfig, RunOutcome, RunReport, StartMode, run as run_loop,
+    DynamixelRobot, FaultCause, ReplyFault, ReplyTally, RobotConfig, RunReport, StartMode, run as run_loop,
 };
+use aquamilr_control::{Controller, LoopEnd};
 use aquamilr_io::{load_scenario, write_atomically};
 use aquamilr_sim::{Model, Scenario};
 use clap::Args;
@@ -108,29 +109,28 @@ pub fn run(args: RobotRunArgs) -> anyhow::Result<()> {
     let report =
         run_loop(&mut controller, started, &mut aquamilr_control::RealTimeClock::new(), duration_s, &mut log);
 
-    write_summary(&log_dir, &scenario, &robot, mode, &report)?;
+    let reason = why_it_stopped(&report, &log, &robot);
+    write_summary(&log_dir, &scenario, &robot, mode, &report, reason.as_deref())?;
     let shutdown = &report.shutdown;
-    if !shutdown.all_confirmed() {
-        anyhow::bail!(
+    // What happened first, then the torque state.
+    let torque = if shutdown.all_confirmed() {
+        format!("torque confirmed off on {:?}", shutdown.confirmed_off)
+    } else {
+        format!(
             "torque NOT confirmed off on servos {:?} (confirmed on {:?}): switch the robot's power off; \
              their Bus Watchdog stops them if they are on",
-            shutdown.unconfirmed,
-            shutdown.confirmed_off
-        );
+            shutdown.unconfirmed, shutdown.confirmed_off
+        )
+    };
+    if let Some(reason) = reason {
+        anyhow::bail!("{reason}; {torque}; log in {}", log_dir.display());
     }
-    if let Some(error) = &report.sink_error {
-        anyhow::bail!("the log could not be written ({error}); the run was stopped, torque confirmed off");
+    if !shutdown.all_confirmed() {
+        anyhow::bail!("{torque}");
     }
     let ended = match &report.outcome {
-        RunOutcome::Completed => "completed".to_string(),
-        RunOutcome::Stopped { tick } => format!("stopped at tick {tick}"),
-        RunOutcome::Faulted { tick, t_s, cause } => {
-            anyhow::bail!(
-                "the robot faulted at tick {tick} (t = {t_s} s): {cause}; torque confirmed off on {:?}; log in {}",
-                shutdown.confirmed_off,
-                log_dir.display()
-            );
-        }
+        LoopEnd::Stopped { tick } => format!("stopped at tick {tick}"),
+        _ => "completed".to_string(),
     };
     let replies = report.replies.total();
     println!(
@@ -145,6 +145,50 @@ pub fn run(args: RobotRunArgs) -> anyhow::Result<()> {
         log_dir.display()
     );
     Ok(())
+}
+
+/// Why the run stopped before its end, in words, if it did not complete or stop on request:
+/// a servo that stopped answering is named with the time of its first missed read ("servo 5
+/// stopped answering at t = 3 s (3 reads missed)"); any other fault with its tick and cause; a
+/// log that could not be written.
+fn why_it_stopped(report: &RunReport<csv::Error>, log: &RobotLog, robot: &RobotConfig) -> Option<String> {
+    match &report.outcome {
+        LoopEnd::Completed | LoopEnd::Stopped { .. } => None,
+        LoopEnd::SinkFailed { tick, error } => {
+            Some(format!("the log could not be written at tick {tick} ({error}); the run was stopped"))
+        }
+        LoopEnd::Faulted {
+            t_s,
+            cause: FaultCause::MissedReads { ids, consecutive, last: ReplyFault::NoReply, .. },
+            ..
+        } => {
+            let since_s = ids
+                .iter()
+                .filter_map(|&id| robot.ids().iter().position(|&other| other == id))
+                .filter_map(|slot| {
+                    let (joint, side) = joint_side(slot);
+                    log.missing_since_s(joint, side)
+                })
+                .fold(*t_s, f64::min);
+            let servos = match ids.as_slice() {
+                [id] => format!("servo {id}"),
+                _ => format!("servos {}", ids.iter().map(u8::to_string).collect::<Vec<_>>().join(", ")),
+            };
+            Some(format!(
+                "{servos} stopped answering at t = {} s ({consecutive} reads missed)",
+                to_ms(since_s)
+            ))
+        }
+        LoopEnd::Faulted { tick, t_s, cause } => {
+            Some(format!("the robot faulted at tick {tick} (t = {} s): {cause}", to_ms(*t_s)))
+        }
+    }
+}
+
+/// A time for people: rounded to the millisecond (tick times are `k * (1 / rate_hz)`, which
+/// prints 0.15000000000000002 for tick 3 at 20 Hz).
+fn to_ms(t_s: f64) -> f64 {
+    (t_s * 1000.0).round() / 1000.0
 }
 
 /// Every servo's replies, sorted by ID, and their sum: `{intact, corrupt, no_reply,
@@ -175,14 +219,21 @@ fn write_summary(
     robot: &RobotConfig,
     mode: StartMode,
     report: &RunReport<csv::Error>,
+    reason: Option<&str>,
 ) -> anyhow::Result<()> {
-    let outcome = match &report.outcome {
-        RunOutcome::Completed => json!({"kind": "completed"}),
-        RunOutcome::Stopped { tick } => json!({"kind": "stopped", "tick": tick}),
-        RunOutcome::Faulted { tick, t_s, cause } => {
+    let mut outcome = match &report.outcome {
+        LoopEnd::Completed => json!({"kind": "completed"}),
+        LoopEnd::Stopped { tick } => json!({"kind": "stopped", "tick": tick}),
+        LoopEnd::Faulted { tick, t_s, cause } => {
             json!({"kind": "faulted", "tick": tick, "t_s": t_s, "cause": cause.to_string()})
         }
+        LoopEnd::SinkFailed { tick, error } => {
+            json!({"kind": "log_failed", "tick": tick, "error": error.to_string()})
+        }
     };
+    if let Some(reason) = reason {
+        outcome["reason"] = json!(reason);
+    }
     let overruns: Vec<_> = report
         .overruns
         .iter()

@@ -63,32 +63,14 @@ impl<K: Clock> Plant for ClockedRobot<'_, K> {
     }
 }
 
-/// How a run ended.
-#[derive(Clone, Debug, PartialEq)]
-pub enum RunOutcome {
-    /// Every tick of the duration ran.
-    Completed,
-    /// The sink asked to stop before tick `tick`.
-    Stopped {
-        /// The tick that did not run.
-        tick: u64,
-    },
-    /// The robot faulted in tick `tick` (which was not logged).
-    Faulted {
-        /// The tick.
-        tick: u64,
-        /// Its scheduled time, s.
-        t_s: f64,
-        /// Why.
-        cause: FaultCause,
-    },
-}
+/// How a run ended: the loop's end with the robot's fault cause; `E` is the sink's error.
+pub type RunOutcome<E = std::convert::Infallible> = LoopEnd<FaultCause, E>;
 
 /// The result of [`run`]: the robot has been shut down.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RunReport<E = std::convert::Infallible> {
     /// How it ended.
-    pub outcome: RunOutcome,
+    pub outcome: RunOutcome<E>,
     /// Ticks run and logged.
     pub ticks_run: u64,
     /// Ticks that overran their deadline, in order.
@@ -100,8 +82,6 @@ pub struct RunReport<E = std::convert::Infallible> {
     pub replies: ReplyTally,
     /// The safe shutdown at the end (or at the fault).
     pub shutdown: ShutdownReport,
-    /// The sink's error, if the run stopped on it (the outcome is then `Stopped`).
-    pub sink_error: Option<E>,
 }
 
 /// Runs `controller` on `robot` for `duration_s` at the robot's `rate_hz`, then shuts it down.
@@ -124,13 +104,11 @@ pub fn run<K: Clock, S: Sink>(
     let mut plant = GoalLimits::new(ClockedRobot { robot, clock }, limits);
     let report = control_loop::run(controller, &mut plant, schedule, sink);
     let robot = plant.into_inner().robot;
-    let (outcome, sink_error) = match report.end {
-        LoopEnd::Completed => (RunOutcome::Completed, None),
-        LoopEnd::Stopped { tick } => (RunOutcome::Stopped { tick }, None),
-        LoopEnd::SinkFailed { tick, error } => (RunOutcome::Stopped { tick: tick + 1 }, Some(error)),
-        LoopEnd::Faulted { tick, t_s, error } => {
-            (RunOutcome::Faulted { tick, t_s, cause: cause(error) }, None)
-        }
+    let outcome = match report.end {
+        LoopEnd::Faulted { tick, t_s, cause: error } => LoopEnd::Faulted { tick, t_s, cause: cause(error) },
+        LoopEnd::Completed => LoopEnd::Completed,
+        LoopEnd::Stopped { tick } => LoopEnd::Stopped { tick },
+        LoopEnd::SinkFailed { tick, error } => LoopEnd::SinkFailed { tick, error },
     };
     let start_up_replies = robot.start_up_replies().clone();
     let replies = robot.replies().clone();
@@ -141,7 +119,6 @@ pub fn run<K: Clock, S: Sink>(
         start_up_replies,
         replies,
         shutdown: robot.shut_down(),
-        sink_error,
     }
 }
 
