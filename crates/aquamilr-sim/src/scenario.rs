@@ -441,6 +441,61 @@ impl Default for Sim {
     }
 }
 
+/// An interval of allowed values, open or closed at each end, with its unit: it checks a value
+/// and says itself the way the errors print it, e.g. `(0, 100] N m`.
+#[derive(Clone, Copy, Debug)]
+struct Span {
+    low: f64,
+    low_closed: bool,
+    high: f64,
+    high_closed: bool,
+    unit: &'static str,
+}
+
+impl Span {
+    const fn new(low: f64, low_closed: bool, high: f64, high_closed: bool, unit: &'static str) -> Self {
+        Self { low, low_closed, high, high_closed, unit }
+    }
+
+    /// `(low, high]`.
+    const fn open_closed(low: f64, high: f64, unit: &'static str) -> Self {
+        Self::new(low, false, high, true, unit)
+    }
+
+    /// `[low, high]`.
+    const fn closed(low: f64, high: f64, unit: &'static str) -> Self {
+        Self::new(low, true, high, true, unit)
+    }
+
+    /// `(low, high)`.
+    const fn open(low: f64, high: f64, unit: &'static str) -> Self {
+        Self::new(low, false, high, false, unit)
+    }
+
+    fn contains(&self, value: f64) -> bool {
+        let above = if self.low_closed { value >= self.low } else { value > self.low };
+        let below = if self.high_closed { value <= self.high } else { value < self.high };
+        above && below
+    }
+}
+
+impl std::fmt::Display for Span {
+    fn fmt(&self, formatter: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let (open, close) =
+            (if self.low_closed { '[' } else { '(' }, if self.high_closed { ']' } else { ')' });
+        write!(formatter, "{open}{}, {}{close}", self.low, self.high)?;
+        if !self.unit.is_empty() {
+            write!(formatter, " {}", self.unit)?;
+        }
+        Ok(())
+    }
+}
+
+/// Checks that `value` lies in `span`, naming `key` and the span when it does not.
+fn within(key: &str, value: f64, span: Span) -> Result<(), SimError> {
+    check(key, value, |v| span.contains(v), &span.to_string())
+}
+
 /// Checks `value` and names `key` and the allowed range when it fails.
 fn check(key: &str, value: f64, ok: impl Fn(f64) -> bool, allowed: &str) -> Result<(), SimError> {
     if value.is_finite() && ok(value) {
@@ -509,20 +564,14 @@ impl Scenario {
         let positive = |v: f64| v > 0.0;
         let non_negative = |v: f64| v >= 0.0;
 
-        check("cable.lc_mm", self.cable.lc_mm, |v| v > 0.0 && v < 200.0, "(0, 200) mm")?;
-        check("cable.lj_mm", self.cable.lj_mm, |v| v > 0.0 && v < 200.0, "(0, 200) mm")?;
-        check(
-            "cable.stiffness_n_per_mm",
-            self.cable.stiffness_n_per_mm,
-            |v| v > 0.0 && v <= 1e5,
-            "(0, 100000] N/mm",
-        )?;
-        check(
-            "cable.damping_n_s_per_m",
-            self.cable.damping_n_s_per_m,
-            |v| (0.0..=1e5).contains(&v),
-            "[0, 100000] N s/m",
-        )?;
+        for (key, value, span) in [
+            ("cable.lc_mm", self.cable.lc_mm, Span::open(0.0, 200.0, "mm")),
+            ("cable.lj_mm", self.cable.lj_mm, Span::open(0.0, 200.0, "mm")),
+            ("cable.stiffness_n_per_mm", self.cable.stiffness_n_per_mm, Span::open_closed(0.0, 1e5, "N/mm")),
+            ("cable.damping_n_s_per_m", self.cable.damping_n_s_per_m, Span::closed(0.0, 1e5, "N s/m")),
+        ] {
+            within(key, value, span)?;
+        }
 
         let body = &self.body;
         let range_allowed =
@@ -530,7 +579,7 @@ impl Scenario {
         check("body.joint_range_deg", body.joint_range_deg, |v| v > 0.0 && v < limit_deg, &range_allowed)?;
         for (k, &length) in body.segment_length_m.iter().enumerate() {
             let key = format!("body.segment_length_m[{k}]");
-            check(&key, length, |v| v > 0.0 && v <= 1.0, "(0, 1] m")?;
+            within(&key, length, Span::open_closed(0.0, 1.0, "m"))?;
             let lj_m = self.cable.lj_mm * 1e-3;
             if length < 2.0 * lj_m {
                 return Err(SimError::scenario(
@@ -543,34 +592,34 @@ impl Scenario {
             }
         }
         for (k, &mass) in body.segment_mass_kg.iter().enumerate() {
-            check(&format!("body.segment_mass_kg[{k}]"), mass, |v| v > 0.0 && v <= 100.0, "(0, 100] kg")?;
+            within(&format!("body.segment_mass_kg[{k}]"), mass, Span::open_closed(0.0, 100.0, "kg"))?;
         }
         let shortest = body.segment_length_m.iter().copied().fold(f64::INFINITY, f64::min);
         check("body.width_m", body.width_m, |v| v > 0.0 && v < shortest, "(0, shortest segment length) m")?;
-        check(
-            "body.sleeve_stiffness_nm_per_rad",
-            body.sleeve_stiffness_nm_per_rad,
-            |v| (0.0..=10.0).contains(&v),
-            "[0, 10] N m/rad",
-        )?;
-        check(
-            "body.sleeve_damping_nms_per_rad",
-            body.sleeve_damping_nms_per_rad,
-            |v| (0.0..=10.0).contains(&v),
-            "[0, 10] N m s/rad",
-        )?;
-        check(
-            "body.stop_stiffness_nm_per_rad",
-            body.stop_stiffness_nm_per_rad,
-            |v| v > 0.0 && v <= 1e5,
-            "(0, 100000] N m/rad",
-        )?;
-        check(
-            "body.stop_damping_nms_per_rad",
-            body.stop_damping_nms_per_rad,
-            |v| (0.0..=1e4).contains(&v),
-            "[0, 10000] N m s/rad",
-        )?;
+        for (key, value, span) in [
+            (
+                "body.sleeve_stiffness_nm_per_rad",
+                body.sleeve_stiffness_nm_per_rad,
+                Span::closed(0.0, 10.0, "N m/rad"),
+            ),
+            (
+                "body.sleeve_damping_nms_per_rad",
+                body.sleeve_damping_nms_per_rad,
+                Span::closed(0.0, 10.0, "N m s/rad"),
+            ),
+            (
+                "body.stop_stiffness_nm_per_rad",
+                body.stop_stiffness_nm_per_rad,
+                Span::open_closed(0.0, 1e5, "N m/rad"),
+            ),
+            (
+                "body.stop_damping_nms_per_rad",
+                body.stop_damping_nms_per_rad,
+                Span::closed(0.0, 1e4, "N m s/rad"),
+            ),
+        ] {
+            within(key, value, span)?;
+        }
 
         let gait = &self.gait;
         let amplitude_allowed = format!("(0, {}] deg (body.joint_range_deg)", body.joint_range_deg);
@@ -580,8 +629,12 @@ impl Scenario {
             |v| v > 0.0 && v <= body.joint_range_deg,
             &amplitude_allowed,
         )?;
-        check("gait.spatial_freq", gait.spatial_freq, |v| v > 0.0 && v <= 5.0, "(0, 5]")?;
-        check("gait.temporal_freq_hz", gait.temporal_freq_hz, |v| v > 0.0 && v <= 5.0, "(0, 5] Hz")?;
+        for (key, value, span) in [
+            ("gait.spatial_freq", gait.spatial_freq, Span::open_closed(0.0, 5.0, "")),
+            ("gait.temporal_freq_hz", gait.temporal_freq_hz, Span::open_closed(0.0, 5.0, "Hz")),
+        ] {
+            within(key, value, span)?;
+        }
 
         let compliance = &self.compliance;
         for (k, g) in compliance.g.per_joint().into_iter().enumerate() {
@@ -589,20 +642,27 @@ impl Scenario {
                 JointG::Uniform(_) => "compliance.g".to_string(),
                 JointG::PerJoint(_) => format!("compliance.g[{k}]"),
             };
-            check(&key, g, |v| (0.0..=10.0).contains(&v), "[0, 10]")?;
+            within(&key, g, Span::closed(0.0, 10.0, ""))?;
         }
         // compliance.thresholds: the controller's rule (ascending, in (0, 1]), checked below.
-        check("compliance.step", compliance.step, |v| (0.0..=5.0).contains(&v), "[0, 5]")?;
-        check("compliance.hold_s", compliance.hold_s, |v| (0.0..=60.0).contains(&v), "[0, 60] s")?;
-        check(
-            "compliance.slack_mm_per_deg",
-            compliance.slack_mm_per_deg,
-            |v| v > 0.0 && v <= 10.0,
-            "(0, 10] mm/deg",
-        )?;
+        for (key, value, span) in [
+            ("compliance.step", compliance.step, Span::closed(0.0, 5.0, "")),
+            ("compliance.hold_s", compliance.hold_s, Span::closed(0.0, 60.0, "s")),
+            (
+                "compliance.slack_mm_per_deg",
+                compliance.slack_mm_per_deg,
+                Span::open_closed(0.0, 10.0, "mm/deg"),
+            ),
+        ] {
+            within(key, value, span)?;
+        }
 
-        check("control.rate_hz", self.control.rate_hz, |v| v > 0.0 && v <= 1000.0, "(0, 1000] Hz")?;
-        check("sim.dt_s", self.sim.dt_s, |v| v > 0.0 && v <= 0.05, "(0, 0.05] s")?;
+        for (key, value, span) in [
+            ("control.rate_hz", self.control.rate_hz, Span::open_closed(0.0, 1000.0, "Hz")),
+            ("sim.dt_s", self.sim.dt_s, Span::open_closed(0.0, 0.05, "s")),
+        ] {
+            within(key, value, span)?;
+        }
         let steps = 1.0 / (self.control.rate_hz * self.sim.dt_s);
         if steps < 0.999_999 || (steps - steps.round()).abs() > 1e-6 {
             return Err(SimError::scenario(
@@ -626,29 +686,22 @@ impl Scenario {
                 format!("{} is out of range: allowed 1 to 64", self.sim.solver_iterations),
             ));
         }
-        check(
-            "sim.added_mass_filter_s",
-            self.sim.added_mass_filter_s,
-            |v| (0.0..=10.0).contains(&v),
-            "[0, 10] s",
-        )?;
-        check("sim.length_unit_m", self.sim.length_unit_m, |v| v > 0.0 && v <= 10.0, "(0, 10] m")?;
+        for (key, value, span) in [
+            ("sim.added_mass_filter_s", self.sim.added_mass_filter_s, Span::closed(0.0, 10.0, "s")),
+            ("sim.length_unit_m", self.sim.length_unit_m, Span::open_closed(0.0, 10.0, "m")),
+        ] {
+            within(key, value, span)?;
+        }
 
         let servo = &self.servo;
-        check("servo.stall_torque_nm", servo.stall_torque_nm, |v| v > 0.0 && v <= 100.0, "(0, 100] N m")?;
-        check(
-            "servo.no_load_speed_rpm",
-            servo.no_load_speed_rpm,
-            |v| v > 0.0 && v <= 10_000.0,
-            "(0, 10000] rpm",
-        )?;
-        check("servo.pulley_radius_mm", servo.pulley_radius_mm, |v| v > 0.0 && v <= 100.0, "(0, 100] mm")?;
-        check(
-            "servo.saturation_error_deg",
-            servo.saturation_error_deg,
-            |v| v > 0.0 && v <= 360.0,
-            "(0, 360] deg",
-        )?;
+        for (key, value, span) in [
+            ("servo.stall_torque_nm", servo.stall_torque_nm, Span::open_closed(0.0, 100.0, "N m")),
+            ("servo.no_load_speed_rpm", servo.no_load_speed_rpm, Span::open_closed(0.0, 10_000.0, "rpm")),
+            ("servo.pulley_radius_mm", servo.pulley_radius_mm, Span::open_closed(0.0, 100.0, "mm")),
+            ("servo.saturation_error_deg", servo.saturation_error_deg, Span::open_closed(0.0, 360.0, "deg")),
+        ] {
+            within(key, value, span)?;
+        }
         check(
             "servo.backdrive_torque_nm",
             servo.backdrive_torque_nm,
@@ -656,7 +709,7 @@ impl Scenario {
             "[0, servo.stall_torque_nm) N m",
         )?;
         check("servo.overload_time_s", servo.overload_time_s, positive, "> 0 s")?;
-        check("servo.load_window_s", servo.load_window_s, |v| v > 0.0 && v <= 10.0, "(0, 10] s")?;
+        within("servo.load_window_s", servo.load_window_s, Span::open_closed(0.0, 10.0, "s"))?;
         let window_steps = servo.load_window_s / self.sim.dt_s;
         if (window_steps - window_steps.round()).abs() > 1e-6 {
             return Err(SimError::scenario(
@@ -669,15 +722,14 @@ impl Scenario {
         }
 
         let fluid = &self.fluid;
-        check("fluid.density_kg_m3", fluid.density_kg_m3, |v| v > 0.0 && v <= 20_000.0, "(0, 20000] kg/m^3")?;
-        check("fluid.drag_normal", fluid.drag_normal, |v| (0.0..=10.0).contains(&v), "[0, 10]")?;
-        check("fluid.drag_axial", fluid.drag_axial, |v| (0.0..=10.0).contains(&v), "[0, 10]")?;
-        check(
-            "fluid.added_mass_lateral",
-            fluid.added_mass_lateral,
-            |v| (0.0..=10.0).contains(&v),
-            "[0, 10]",
-        )?;
+        for (key, value, span) in [
+            ("fluid.density_kg_m3", fluid.density_kg_m3, Span::open_closed(0.0, 20_000.0, "kg/m^3")),
+            ("fluid.drag_normal", fluid.drag_normal, Span::closed(0.0, 10.0, "")),
+            ("fluid.drag_axial", fluid.drag_axial, Span::closed(0.0, 10.0, "")),
+            ("fluid.added_mass_lateral", fluid.added_mass_lateral, Span::closed(0.0, 10.0, "")),
+        ] {
+            within(key, value, span)?;
+        }
         let axial_allowed = format!("[0, fluid.added_mass_lateral = {}]", fluid.added_mass_lateral);
         check(
             "fluid.added_mass_axial",
@@ -685,17 +737,25 @@ impl Scenario {
             |v| v >= 0.0 && v <= fluid.added_mass_lateral,
             &axial_allowed,
         )?;
-        check("fluid.immersed_fraction", fluid.immersed_fraction, |v| v > 0.0 && v <= 1.0, "(0, 1]")?;
+        within("fluid.immersed_fraction", fluid.immersed_fraction, Span::open_closed(0.0, 1.0, ""))?;
 
         let lattice = &self.lattice;
-        check("lattice.region_m[0]", lattice.region_m[0], |v| v > 0.0 && v <= 1000.0, "(0, 1000] m")?;
-        check("lattice.region_m[1]", lattice.region_m[1], |v| v > 0.0 && v <= 1000.0, "(0, 1000] m")?;
-        check("lattice.post_diameter_m", lattice.post_diameter_m, |v| v > 0.0 && v <= 10.0, "(0, 10] m")?;
+        for (key, value, span) in [
+            ("lattice.region_m[0]", lattice.region_m[0], Span::open_closed(0.0, 1000.0, "m")),
+            ("lattice.region_m[1]", lattice.region_m[1], Span::open_closed(0.0, 1000.0, "m")),
+            ("lattice.post_diameter_m", lattice.post_diameter_m, Span::open_closed(0.0, 10.0, "m")),
+        ] {
+            within(key, value, span)?;
+        }
         check("lattice.min_gap_m", lattice.min_gap_m, non_negative, ">= 0 m")?;
         check("lattice.perturbation_m", lattice.perturbation_m, non_negative, ">= 0 m")?;
-        check("lattice.friction", lattice.friction, |v| (0.0..=10.0).contains(&v), "[0, 10]")?;
-        check("lattice.restitution", lattice.restitution, |v| (0.0..=1.0).contains(&v), "[0, 1]")?;
-        check("lattice.spacing_m", lattice.spacing_m, |v| v > 0.0 && v <= 100.0, "(0, 100] m")?;
+        for (key, value, span) in [
+            ("lattice.friction", lattice.friction, Span::closed(0.0, 10.0, "")),
+            ("lattice.restitution", lattice.restitution, Span::closed(0.0, 1.0, "")),
+            ("lattice.spacing_m", lattice.spacing_m, Span::open_closed(0.0, 100.0, "m")),
+        ] {
+            within(key, value, span)?;
+        }
         if lattice.layout == Layout::Triangular {
             let gap = lattice.spacing_m - lattice.post_diameter_m;
             if gap < lattice.min_gap_m {
@@ -738,13 +798,16 @@ impl Scenario {
         }
 
         let trial = &self.trial;
-        check("trial.max_time_s", trial.max_time_s, |v| v > 0.0 && v <= 1e5, "(0, 100000] s")?;
-        check(
-            "trial.jam_window_periods",
-            trial.jam_window_periods,
-            |v| v > 0.0 && v <= 100.0,
-            "(0, 100] gait periods",
-        )?;
+        for (key, value, span) in [
+            ("trial.max_time_s", trial.max_time_s, Span::open_closed(0.0, 1e5, "s")),
+            (
+                "trial.jam_window_periods",
+                trial.jam_window_periods,
+                Span::open_closed(0.0, 100.0, "gait periods"),
+            ),
+        ] {
+            within(key, value, span)?;
+        }
         check("trial.jam_distance_m", trial.jam_distance_m, non_negative, ">= 0 m")?;
         let half_region = lattice.region_m[0].min(lattice.region_m[1]) / 2.0;
         let margin_allowed = format!("[0, {half_region}) m (half the smaller side of lattice.region_m)");
@@ -813,20 +876,22 @@ mod tests {
 
     #[test]
     fn out_of_range_values_name_key_and_range() {
-        let (key, message) = error_key(json!({"compliance": {"g": -0.5}}));
-        assert_eq!(key, "compliance.g");
-        assert!(message.contains("[0, 10]"), "{message}");
-        let (key, message) = error_key(json!({"gait": {"amplitude_deg": 85}}));
-        assert_eq!(key, "gait.amplitude_deg");
-        assert!(message.contains("(0, 80]"), "{message}");
-        let (key, _) = error_key(json!({"body": {"joint_range_deg": 85}}));
-        assert_eq!(key, "body.joint_range_deg");
-        let (key, _) = error_key(json!({"gait": {"temporal_freq_hz": 0}}));
-        assert_eq!(key, "gait.temporal_freq_hz");
-        let (key, _) = error_key(json!({"compliance": {"g": [1, 1, -1, 1, 1]}}));
-        assert_eq!(key, "compliance.g[2]");
-        let (key, _) = error_key(json!({"compliance": {"thresholds": [0.5, 0.3]}}));
-        assert_eq!(key, "compliance.thresholds[1]");
+        // (document, key named, words the message must hold)
+        let cases = [
+            (json!({"compliance": {"g": -0.5}}), "compliance.g", "[0, 10]"),
+            (json!({"gait": {"amplitude_deg": 85}}), "gait.amplitude_deg", "(0, 80]"),
+            (json!({"body": {"joint_range_deg": 85}}), "body.joint_range_deg", "monotonic"),
+            (json!({"gait": {"temporal_freq_hz": 0}}), "gait.temporal_freq_hz", "(0, 5] Hz"),
+            (json!({"compliance": {"g": [1, 1, -1, 1, 1]}}), "compliance.g[2]", "[0, 10]"),
+            // The controller's own rule, under the scenario's key.
+            (json!({"compliance": {"thresholds": [0.5, 0.3]}}), "compliance.thresholds[1]", "ascending"),
+            (json!({"compliance": {"thresholds": []}}), "compliance.thresholds", "1 to 10 thresholds"),
+        ];
+        for (document, expected_key, words) in cases {
+            let (key, message) = error_key(document);
+            assert_eq!(key, expected_key);
+            assert!(message.contains(words), "{key}: {message}");
+        }
     }
 
     #[test]

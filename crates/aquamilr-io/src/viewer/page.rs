@@ -3,6 +3,7 @@
 
 use super::replay::Replay;
 
+const HEAD: &str = include_str!("head.html");
 const TEMPLATE: &str = include_str!("replay.html");
 const STYLE: &str = include_str!("replay.css");
 const SCRIPT: &str = include_str!("replay.js");
@@ -53,19 +54,20 @@ pub fn script_json(value: &impl serde::Serialize) -> String {
     serde_json::to_string(value).expect("plain data always serializes").replace('<', "\\u003c")
 }
 
+/// A whole page: the one `<head>` of every page the viewer writes (`title`, escaped here, and
+/// `style` inlined), then `body` with its `{{MARKERS}}` filled from `values`.
+pub fn html_page(title: &str, style: &str, body: &str, values: &[(&str, &str)]) -> String {
+    let head = fill(
+        HEAD,
+        &[("VERSION", env!("CARGO_PKG_VERSION")), ("TITLE", &escape_html(title)), ("STYLE", style)],
+    );
+    head + &fill(body, values)
+}
+
 /// The whole page of `replay`.
 pub fn replay_html(replay: &Replay) -> String {
     let title = format!("{}: replay", replay.header.title);
-    fill(
-        TEMPLATE,
-        &[
-            ("VERSION", env!("CARGO_PKG_VERSION")),
-            ("TITLE", &escape_html(&title)),
-            ("STYLE", STYLE),
-            ("DATA", &script_json(replay)),
-            ("SCRIPT", SCRIPT),
-        ],
-    )
+    html_page(&title, STYLE, TEMPLATE, &[("DATA", &script_json(replay)), ("SCRIPT", SCRIPT)])
 }
 
 #[cfg(test)]

@@ -6,7 +6,7 @@
 use aquamilr_sweep::Plan;
 use serde_json::Value;
 
-use super::page::{escape_html, fill};
+use super::page::{escape_html, html_page};
 use crate::figures::labels::number_text;
 
 const STYLE: &str = include_str!("sweep_index.css");
@@ -97,17 +97,7 @@ impl ConfigurationCard {
     }
 }
 
-const TEMPLATE: &str = r#"<!DOCTYPE html>
-<html lang="en">
-<head>
-<meta charset="utf-8">
-<meta name="viewport" content="width=device-width, initial-scale=1">
-<title>{{TITLE}}</title>
-<style>
-{{STYLE}}
-</style>
-</head>
-<body>
+const TEMPLATE: &str = r#"<body>
 <header>
 <h1>{{NAME}}</h1>
 <p>{{DESCRIPTION}}</p>
@@ -180,11 +170,11 @@ pub fn sweep_index_html(
     };
     let cards_html: Vec<String> = cards.iter().map(ConfigurationCard::html).collect();
     let definition = serde_json::to_string_pretty(&sweep["definition"]).expect("JSON serializes");
-    fill(
+    html_page(
+        &format!("{name}: sweep"),
+        STYLE,
         TEMPLATE,
         &[
-            ("TITLE", &escape_html(&format!("{name}: sweep"))),
-            ("STYLE", STYLE),
             ("NAME", &escape_html(name)),
             ("DESCRIPTION", &escape_html(&plan.definition.description)),
             ("FACTS", &escape_html(&facts)),
