@@ -7,7 +7,8 @@
 
 use std::time::Instant;
 
-use aquamilr_control::dynamixel::{CableServo, RobotConfig, SERVO_COUNT};
+use aquamilr_control::dynamixel::slots::{SERVO_COUNT, joint_side, slot};
+use aquamilr_control::dynamixel::{CableServo, RobotConfig};
 use aquamilr_control::{CablePair, Controller, JOINT_COUNT, ServoReading, Side};
 use aquamilr_sim::servo::STALL_FRACTION;
 use aquamilr_sim::{Model, Sink, TickRecord};
@@ -175,7 +176,7 @@ impl Figures {
             .max_by_key(|&(slot, count)| (*count, usize::MAX - slot))
             .unwrap_or((0, &0));
         let share = *count as f64 / self.ticks.max(1) as f64;
-        (share, (*count > 0).then(|| (slot / 2, Side::BOTH[slot % 2])))
+        (share, (*count > 0).then(|| joint_side(slot)))
     }
 }
 
@@ -229,12 +230,12 @@ impl<'a> TrialFigures<'a> {
         let (spec, figures) = (self.spec, &mut self.figures);
         figures.ticks += 1;
         for joint in 0..JOINT_COUNT {
-            for (index, side) in Side::BOTH.into_iter().enumerate() {
+            for side in Side::BOTH {
                 let torque_nm = *tick.shaft_torque_nm[joint].get(side);
                 figures.peak_torque_nm = figures.peak_torque_nm.max(torque_nm);
                 for (counts, fraction) in figures.ticks_above.iter_mut().zip(&spec.torque_fractions) {
                     if torque_nm >= fraction * spec.stall_nm {
-                        counts[2 * joint + index] += 1;
+                        counts[slot(joint, side)] += 1;
                     }
                 }
                 let servo = spec.servos[joint].get(side);
