@@ -93,11 +93,13 @@ struct JournalSink<'a> {
 }
 
 impl TrialSink for JournalSink<'_> {
-    fn finished(&self, record: &TrialRecord, trajectory: Option<&[TickRecord]>) -> Result<(), String> {
-        self.journal.append(record, trajectory).map_err(|e| e.to_string())?;
+    type Error = aquamilr_io::IoError;
+
+    fn finished(&self, record: &TrialRecord, trajectory: Option<&[TickRecord]>) -> Result<bool, Self::Error> {
+        self.journal.append(record, trajectory)?;
         self.progress.finished(record.outcome.name());
         self.new.lock().expect("records lock").push(record.clone());
-        Ok(())
+        Ok(true)
     }
 }
 

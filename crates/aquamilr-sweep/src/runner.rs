@@ -12,11 +12,24 @@ use crate::definition::{Plan, trial_seed};
 use crate::error::SweepError;
 use crate::record::TrialRecord;
 
-/// Where finished trials go, from any worker thread.
+/// Where finished trials go, from any worker thread: the shape of the tick [`Sink`]
+/// (`aquamilr_sim::Sink`) for whole trials. `Ok(true)` goes on, `Ok(false)` ends the sweep
+/// once the trials in flight are done (what finished is kept), `Err` aborts it.
+///
+/// [`Sink`]: aquamilr_sim::Sink
 pub trait TrialSink: Sync {
+    /// Why the sink failed (e.g. its journal could not be written).
+    type Error: std::fmt::Display;
+
     /// Takes one finished trial; `trajectory` is the tick record of trial 0 of a configuration
     /// (kept for figures), `None` otherwise.
-    fn finished(&self, record: &TrialRecord, trajectory: Option<&[TickRecord]>) -> Result<(), String>;
+    fn finished(&self, record: &TrialRecord, trajectory: Option<&[TickRecord]>) -> Result<bool, Self::Error>;
+}
+
+/// Why the workers stopped early.
+enum Halt {
+    Stopped,
+    Failed(SweepError),
 }
 
 /// Runs every pair of `plan` not in `done` on `jobs` threads, sending each to `sink` as it
@@ -41,22 +54,30 @@ pub fn run(
         .build()
         .map_err(|e| SweepError::Sink(format!("cannot start {jobs} worker threads: {e}")))?;
     let seed = plan.definition.seed;
-    pool.install(|| {
+    let halted = pool.install(|| {
         pending.par_iter().with_max_len(1).try_for_each(|&(configuration, trial)| {
             let model = &models[configuration];
             let trial_seed = trial_seed(seed, configuration, trial);
-            let fail = |error| SweepError::Trial { configuration, trial, seed: trial_seed, error };
-            let record;
-            if trial == 0 {
-                let mut ticks: Vec<TickRecord> = Vec::new();
-                let result = run_trial(model, trial_seed, &mut ticks).map_err(fail)?;
-                record = TrialRecord::new(configuration, trial, &result);
-                sink.finished(&record, Some(&ticks)).map_err(SweepError::Sink)
+            let fail =
+                |error| Halt::Failed(SweepError::Trial { configuration, trial, seed: trial_seed, error });
+            let mut ticks: Vec<TickRecord> = Vec::new();
+            let result = if trial == 0 {
+                run_trial(model, trial_seed, &mut ticks)
             } else {
-                let result = run_trial(model, trial_seed, &mut Discard).map_err(fail)?;
-                record = TrialRecord::new(configuration, trial, &result);
-                sink.finished(&record, None).map_err(SweepError::Sink)
+                run_trial(model, trial_seed, &mut Discard)
+            }
+            .map_err(fail)?;
+            let record = TrialRecord::new(configuration, trial, &result);
+            let trajectory = (trial == 0).then_some(ticks.as_slice());
+            match sink.finished(&record, trajectory) {
+                Ok(true) => Ok(()),
+                Ok(false) => Err(Halt::Stopped),
+                Err(error) => Err(Halt::Failed(SweepError::Sink(error.to_string()))),
             }
         })
-    })
+    });
+    match halted {
+        Ok(()) | Err(Halt::Stopped) => Ok(()),
+        Err(Halt::Failed(error)) => Err(error),
+    }
 }
