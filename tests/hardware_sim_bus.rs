@@ -149,9 +149,14 @@ struct Driven {
     torque_on: Vec<u8>,
 }
 
+/// One served robot at a time: each run is a server thread and a loop thread whose replies
+/// have real-time deadlines, so three at once on two cores would trade determinism for speed.
+static ONE_AT_A_TIME: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
 /// The real backend and controller on the simulated robot of `model` (start pose of `seed`),
 /// served on a pseudo-terminal, for `duration_s` of injected time.
 fn drive(model: &Model, seed: u64, duration_s: f64) -> Driven {
+    let _one = ONE_AT_A_TIME.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
     let robot = robot();
     let bridge = SimBridge::new(model.clone(), &robot, seed).unwrap();
     let (server, port) = PtyServer::spawn(bridge.virtual_bus().unwrap(), &PtyOptions::default()).unwrap();
@@ -291,6 +296,12 @@ fn assert_log_follows_the_simulator(runs: &Runs, model: &Model) {
 /// that time, by at most 2.9e-14 deg) moved; every goal, cable, load and count is the same.
 fn pin_robot_log(name: &str, log: &[TickRecord], pinned: &str) {
     use std::hash::Hasher;
+    let missed =
+        log.iter().filter(|tick| tick.bus.unwrap().missed_reads.iter().any(|p| p.left + p.right > 0)).count();
+    assert_eq!(
+        missed, 0,
+        "{name}: {missed} ticks missed a read (replies later than their deadline on a busy machine?)"
+    );
     let bytes = robot_log_csv(log);
     let mut hasher = siphasher::sip::SipHasher13::new_with_keys(0, 0);
     hasher.write(&bytes);
