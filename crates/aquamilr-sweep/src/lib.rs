@@ -19,10 +19,12 @@
 //! assert!(low > 0.88 && high == 1.0);
 //! ```
 
+pub mod calibration;
 pub mod claims;
 pub mod convergence;
 pub mod definition;
 pub mod error;
+pub mod kinematics;
 pub mod record;
 pub mod runner;
 pub mod stats;
