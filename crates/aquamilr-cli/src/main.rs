@@ -1,5 +1,6 @@
 //! `aquamilr`: parse the command line, build a plan, dispatch. No physics lives here.
 
+mod calibrate;
 mod hardware;
 mod merge;
 mod plot;
@@ -38,6 +39,8 @@ enum Command {
     Plot(plot::PlotArgs),
     /// Run the paper's five experiments, draw their figures and write REPORT.md.
     Reproduce(reproduce::ReproduceArgs),
+    /// Fit the uncertain physics to the paper's numbers or the robot's trials (CMA-ES, resumable).
+    Calibrate(calibrate::CalibrateArgs),
     /// The robot's servos: a virtual bus to rehearse on, scan, calibrate, run a scenario.
     Hardware(hardware::HardwareArgs),
     /// Check a controller configuration in simulation before it runs on the servos (PASS/FAIL).
@@ -67,6 +70,7 @@ fn main() -> ExitCode {
         Command::Slurm(args) => slurm::run(args),
         Command::Plot(args) => plot::run(args),
         Command::Reproduce(args) => reproduce::run(args),
+        Command::Calibrate(args) => calibrate::run(args),
         Command::Hardware(args) => hardware::run(args),
         Command::Validate(args) => validate::run(args),
         Command::View(args) => view::run(args),

@@ -85,6 +85,15 @@ pub enum IoError {
         /// What is wrong.
         message: String,
     },
+    /// A calibration file, a robot-trial folder it names, or a calibration folder that cannot
+    /// be used (the file's key is in the message).
+    #[error("{path}: {message}")]
+    Calibration {
+        /// The file or folder.
+        path: PathBuf,
+        /// What is wrong.
+        message: String,
+    },
     /// A folder or file `aquamilr view` cannot show (what is missing is in the message).
     #[error("{path}: {message}")]
     View {

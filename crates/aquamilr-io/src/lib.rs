@@ -16,8 +16,11 @@
 //! assert_eq!(trajectory::header()[0], "t_s");
 //! ```
 
+pub mod calibration_files;
+pub mod calibration_report;
 pub mod error;
 pub mod figures;
+pub mod jsonl;
 pub mod paper_report;
 pub mod scenario_file;
 pub mod slurm;

@@ -67,7 +67,7 @@ pub fn fingerprint(plan: &Plan) -> Value {
 }
 
 /// Refuses the folder `dir` whose stored definition was made by another model.
-fn check_model(dir: &Path, stored: &Value) -> Result<(), IoError> {
+pub(crate) fn check_model(dir: &Path, stored: &Value) -> Result<(), IoError> {
     let found = stored["model_fingerprint"].as_str().unwrap_or("none");
     if found == aquamilr_sim::MODEL_FINGERPRINT {
         Ok(())
@@ -374,7 +374,7 @@ pub fn trajectory_path(dir: &Path, index: usize) -> PathBuf {
     dir.join("trajectories").join(format!("config-{index}.csv"))
 }
 
-fn first_difference(found: &Value, wanted: &Value, at: &str) -> String {
+pub(crate) fn first_difference(found: &Value, wanted: &Value, at: &str) -> String {
     match (found, wanted) {
         (Value::Object(a), Value::Object(b)) => {
             let mut keys: Vec<&String> = a.keys().chain(b.keys()).collect();

@@ -26,6 +26,7 @@ mod joint_g_record;
 pub(crate) mod labels;
 mod legend;
 mod markers;
+mod objective_figure;
 mod palette;
 mod parameter_figure;
 mod rasterize;
@@ -36,6 +37,7 @@ mod sweep_tables;
 use std::path::{Path, PathBuf};
 
 pub use canvas::Figure;
+pub use objective_figure::objective_figure;
 pub use rasterize::Rasterizer;
 use sweep_manifest::{Configuration, SweepManifest};
 

@@ -549,8 +549,10 @@ impl Calibration {
                             terms.push(Term {
                                 target: index,
                                 configuration,
-                                claim: format!("{label}: {}", robot.describe()),
-                                source: format!("the robot's trials in {}", folder.path),
+                                claim: format!("robot trials in {}", folder.path),
+                                source:
+                                    "each trial's trial.json, or run.json with its head track; trajectory.csv"
+                                        .into(),
                                 experiment: String::new(),
                                 held_out: definition.hold_out.contains(&folder.path),
                                 kind: TermKind::Robot(robot),

@@ -1,0 +1,147 @@
+//! `aquamilr calibrate`: fit a calibration file's free parameters to its targets, journalled
+//! evaluation by evaluation and resumable; then best.json, history.csv, the objective figure
+//! and report.md.
+
+use std::io::IsTerminal;
+use std::path::PathBuf;
+use std::sync::Mutex;
+use std::time::{Duration, Instant};
+
+use anyhow::Context;
+use aquamilr_io::calibration_files::{CalibrationJournal, load_calibration, write_outputs};
+use aquamilr_sweep::calibration::{EvaluationRecord, EvaluationSink, Stage, calibrate};
+use clap::Args;
+use indicatif::{ProgressBar, ProgressStyle};
+
+use crate::UsageError;
+use crate::sweep::default_jobs;
+
+/// Arguments of `aquamilr calibrate`.
+#[derive(Args)]
+pub struct CalibrateArgs {
+    /// Calibration file (JSON); see scenarios/calibration/.
+    calibration: PathBuf,
+    /// Most fitted evaluations (the first is the base scenario's values).
+    #[arg(long, default_value_t = 100)]
+    budget: usize,
+    /// Worker threads [default: every core].
+    #[arg(long)]
+    jobs: Option<usize>,
+    /// Output folder [default: results/calibration/<calibration name>].
+    #[arg(long)]
+    out: Option<PathBuf>,
+}
+
+/// The progress of the fit: a bar over the budget with the best objective so far on a
+/// terminal, a plain line every 10 s otherwise.
+struct Progress {
+    bar: Option<ProgressBar>,
+    state: Mutex<(usize, Instant)>,
+    budget: usize,
+    label: String,
+}
+
+impl Progress {
+    fn new(label: &str, budget: usize, done: usize, best: Option<f64>) -> Self {
+        let bar = std::io::stderr().is_terminal().then(|| {
+            let bar = ProgressBar::new(budget as u64);
+            bar.set_style(
+                ProgressStyle::with_template("{prefix} [{bar:30}] {pos}/{len} evaluations, {msg}, ETA {eta}")
+                    .expect("valid template")
+                    .progress_chars("=> "),
+            );
+            bar.set_prefix(label.to_string());
+            bar.set_position(done as u64);
+            bar.set_message(best.map_or("no evaluation yet".into(), |b| format!("best {b:.4}")));
+            bar.reset_eta();
+            bar
+        });
+        Self {
+            bar,
+            state: Mutex::new((done, Instant::now() - Duration::from_secs(10))),
+            budget,
+            label: label.into(),
+        }
+    }
+
+    fn finished(&self, record: &EvaluationRecord, best: &EvaluationRecord) {
+        let best_text = format!(
+            "best {} (evaluation {})",
+            best.objective.map_or("-".into(), |o| format!("{o:.4}")),
+            best.evaluation
+        );
+        let mut state = self.state.lock().expect("progress lock");
+        if record.stage == Stage::Fit {
+            state.0 += 1;
+        }
+        match &self.bar {
+            Some(bar) => {
+                bar.set_message(best_text);
+                bar.set_position(state.0 as u64);
+            }
+            None if state.1.elapsed() >= Duration::from_secs(10) || state.0 == self.budget => {
+                state.1 = Instant::now();
+                let stage = if record.stage == Stage::Fit { "" } else { " (held-out terms)" };
+                eprintln!(
+                    "{}: {}/{} evaluations{stage}, this one {}, {best_text}",
+                    self.label,
+                    state.0,
+                    self.budget,
+                    record.objective.map_or("-".into(), |o| format!("{o:.4}"))
+                );
+            }
+            None => {}
+        }
+    }
+}
+
+struct JournalSink {
+    journal: CalibrationJournal,
+    progress: Progress,
+    ran: Mutex<usize>,
+}
+
+impl EvaluationSink for JournalSink {
+    fn finished(&self, record: &EvaluationRecord, best: &EvaluationRecord) -> Result<(), String> {
+        self.journal.append(record).map_err(|e| e.to_string())?;
+        self.progress.finished(record, best);
+        *self.ran.lock().expect("count lock") += 1;
+        Ok(())
+    }
+}
+
+/// Runs a calibration file.
+pub fn run(args: CalibrateArgs) -> anyhow::Result<()> {
+    let calibration = load_calibration(&args.calibration).map_err(|e| UsageError(e.into()))?;
+    let jobs = args.jobs.unwrap_or_else(default_jobs);
+    if jobs == 0 || args.budget == 0 {
+        return Err(UsageError(anyhow::anyhow!("--jobs and --budget must be at least 1")).into());
+    }
+    let name = calibration.definition.name.clone();
+    let out = args.out.unwrap_or_else(|| PathBuf::from("results/calibration").join(&name));
+    let (journal, done) = CalibrationJournal::open(&out, &calibration).map_err(|e| UsageError(e.into()))?;
+    let fitted: Vec<&EvaluationRecord> = done.iter().filter(|r| r.stage == Stage::Fit).collect();
+    let best = fitted.iter().take(args.budget).filter_map(|r| r.objective).reduce(f64::min);
+    let progress = Progress::new(&name, args.budget, fitted.len().min(args.budget), best);
+    let sink = JournalSink { journal, progress, ran: Mutex::new(0) };
+    let started = Instant::now();
+    let run = calibrate(&calibration, args.budget, jobs, done, &sink)
+        .with_context(|| format!("calibration {name}"))?;
+    if let Some(bar) = &sink.progress.bar {
+        bar.finish();
+    }
+    write_outputs(&out, &calibration, &run).with_context(|| format!("writing {}", out.display()))?;
+    let best = run.best();
+    println!(
+        "{name}: objective {} at the defaults -> {} at evaluation {} of {} ({} evaluations run now in {:.1} s; {}) -> {}",
+        run.fit[0].objective.map_or("-".into(), |o| format!("{o:.4}")),
+        best.objective.map_or("-".into(), |o| format!("{o:.4}")),
+        best.evaluation,
+        run.fit.len(),
+        *sink.ran.lock().expect("count lock"),
+        started.elapsed().as_secs_f64(),
+        run.stopped,
+        out.display()
+    );
+    Ok(())
+}

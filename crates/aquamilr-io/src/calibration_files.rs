@@ -1,0 +1,314 @@
+//! A calibration's files: the calibration file with its base scenarios and robot-trial folders
+//! in; in the output folder, the calibration's identity (`definition.json`), the journal of
+//! finished evaluations (`journal.jsonl`, one line each, flushed as each finishes) and, at the
+//! end, `best.json`, `history.csv`, the objective figure and `report.md`.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use aquamilr_control::JOINT_COUNT;
+use aquamilr_sim::Scenario;
+use aquamilr_sweep::calibration::measure::outcome_named;
+use aquamilr_sweep::calibration::{
+    Calibration, CalibrationDefinition, CalibrationInputs, CalibrationRun, EvaluationRecord, RobotTrial,
+    ShapeStats, TrackedHead, tracked_outcome,
+};
+use serde_json::Value;
+
+use crate::CsvTable;
+use crate::calibration_report::report_markdown;
+use crate::error::IoError;
+use crate::figures::{Rasterizer, objective_figure};
+use crate::jsonl::JsonLines;
+use crate::scenario_file::{load_scenario, read_json};
+use crate::sweep_files::{check_model, first_difference};
+use crate::trial_output::write_atomically;
+
+/// The journal of finished evaluations in a calibration folder.
+pub const JOURNAL: &str = "journal.jsonl";
+/// The calibration a folder belongs to.
+pub const DEFINITION: &str = "definition.json";
+/// A hardware run's head track in its trial folder: `t_s,head_x_m,head_y_m` (video tracking).
+pub const HEAD_TRACKING: &str = "head_tracking.csv";
+
+fn invalid(path: &Path, message: impl Into<String>) -> IoError {
+    IoError::Calibration { path: path.to_path_buf(), message: message.into() }
+}
+
+fn scenario_document(path: &Path) -> Result<Value, IoError> {
+    let loaded = load_scenario(path, &[])?;
+    Ok(serde_json::to_value(&loaded.scenario).expect("a scenario always serializes"))
+}
+
+/// Reads a calibration file, loads its base scenarios and robot-trial folders (relative to the
+/// file) and validates it all, before any trial runs; every error names the file and the key.
+pub fn load_calibration(path: &Path) -> Result<Calibration, IoError> {
+    let fail = |e: aquamilr_sweep::SweepError| invalid(path, e.to_string());
+    let mut definition = CalibrationDefinition::from_value(read_json(path)?).map_err(fail)?;
+    if definition.name.is_empty() {
+        definition.name = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+    }
+    let folder = path.parent().unwrap_or(Path::new("."));
+    let base = scenario_document(&folder.join(&definition.base))
+        .map_err(|e| invalid(path, format!("base = {:?}: {e}", definition.base)))?;
+    let mut target_bases = BTreeMap::new();
+    for name in definition.target_bases() {
+        let document = scenario_document(&folder.join(&name))
+            .map_err(|e| invalid(path, format!("a target's base = {name:?}: {e}")))?;
+        target_bases.insert(name, document);
+    }
+    let mut robot_trials = BTreeMap::new();
+    for name in definition.trial_folders() {
+        let trials = read_robot_trials(&folder.join(&name))
+            .map_err(|e| invalid(path, format!("a target's path = {name:?}: {e}")))?;
+        robot_trials.insert(name, trials);
+    }
+    Calibration::new(definition, CalibrationInputs { base, target_bases, robot_trials }).map_err(fail)
+}
+
+/// The robot's trials in `dir`, one subfolder each, sorted by name: either a simulated
+/// trial's `trial.json` and `trajectory.csv` (as `aquamilr run` writes them), or a hardware
+/// run's `run.json` and `trajectory.csv` (as `aquamilr hardware run --log` writes them) with a
+/// head track, [`HEAD_TRACKING`].
+pub fn read_robot_trials(dir: &Path) -> Result<Vec<RobotTrial>, IoError> {
+    let entries =
+        std::fs::read_dir(dir).map_err(|reason| IoError::Read { path: dir.to_path_buf(), reason })?;
+    let mut folders: Vec<PathBuf> = entries.flatten().map(|e| e.path()).filter(|p| p.is_dir()).collect();
+    folders.sort();
+    let mut trials = Vec::new();
+    for folder in folders {
+        let trial = if folder.join("trial.json").is_file() {
+            read_simulated_trial(&folder)?
+        } else if folder.join("run.json").is_file() {
+            read_hardware_trial(&folder)?
+        } else {
+            return Err(invalid(
+                &folder,
+                "holds neither trial.json (aquamilr run) nor run.json (aquamilr hardware run)",
+            ));
+        };
+        trials.push(trial);
+    }
+    if trials.is_empty() {
+        return Err(invalid(dir, "holds no trial folder"));
+    }
+    Ok(trials)
+}
+
+fn label(folder: &Path) -> String {
+    folder.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default()
+}
+
+fn resolved_scenario(path: &Path, document: &Value) -> Result<Value, IoError> {
+    let scenario = Scenario::from_value(document.clone())
+        .map_err(|reason| IoError::Scenario { path: path.to_path_buf(), reason })?;
+    Ok(serde_json::to_value(&scenario).expect("a scenario always serializes"))
+}
+
+fn read_simulated_trial(folder: &Path) -> Result<RobotTrial, IoError> {
+    let path = folder.join("trial.json");
+    let report = read_json(&path)?;
+    let number = |key: &str| {
+        report[key].as_f64().ok_or_else(|| invalid(&path, format!("{key}: missing or not a number")))
+    };
+    let outcome = report["outcome"].as_str().and_then(outcome_named).ok_or_else(|| {
+        invalid(
+            &path,
+            format!("outcome: {} is not one of traversed, jammed, motor_failure, timeout", report["outcome"]),
+        )
+    })?;
+    Ok(RobotTrial {
+        label: label(folder),
+        scenario: resolved_scenario(&path, &report["scenario"])?,
+        outcome,
+        distance_m: number("distance_m")?,
+        duration_s: number("duration_s")?,
+        mean_speed_m_s: number("mean_speed_m_s")?,
+        shape: trajectory_shape(&folder.join("trajectory.csv"))?,
+    })
+}
+
+fn read_hardware_trial(folder: &Path) -> Result<RobotTrial, IoError> {
+    let path = folder.join("run.json");
+    let run = read_json(&path)?;
+    let document = resolved_scenario(&path, &run["scenario"])?;
+    let scenario = Scenario::from_value(document.clone()).expect("just validated");
+    let faulted = run["outcome"]["kind"] == "faulted";
+    let overload = faulted && run["outcome"]["cause"].as_str().is_some_and(|c| c.contains("overload"));
+    let track_path = folder.join(HEAD_TRACKING);
+    if !track_path.is_file() {
+        return Err(invalid(
+            folder,
+            format!("a hardware run needs the head's track, {HEAD_TRACKING} (t_s,head_x_m,head_y_m)"),
+        ));
+    }
+    let track = read_head_track(&track_path)?;
+    let (outcome, distance_m, duration_s) =
+        tracked_outcome(&track, &scenario, overload).map_err(|message| invalid(&track_path, message))?;
+    Ok(RobotTrial {
+        label: label(folder),
+        scenario: document,
+        outcome,
+        distance_m,
+        duration_s,
+        mean_speed_m_s: if duration_s > 0.0 { distance_m / duration_s } else { 0.0 },
+        shape: trajectory_shape(&folder.join("trajectory.csv"))?,
+    })
+}
+
+/// The joint angles and G of a `trajectory.csv` (the simulator's or the robot's; empty cells,
+/// an angle the robot could not infer, are left out).
+pub fn trajectory_shape(path: &Path) -> Result<ShapeStats, IoError> {
+    let table = CsvTable::read(path)?;
+    let columns = |name: &str| -> Result<Vec<usize>, IoError> {
+        (1..=JOINT_COUNT).map(|j| table.column(&format!("{name}_{j}"))).collect()
+    };
+    let (alpha, suggested, g) = (columns("alpha_deg")?, columns("alpha_suggested_deg")?, columns("g")?);
+    let mut shape = ShapeStats::default();
+    for row in 0..table.len() {
+        let values = |cols: &[usize]| cols.iter().map(|&c| table.number(row, c)).collect::<Vec<f64>>();
+        shape.add(&values(&alpha), &values(&suggested), &values(&g));
+    }
+    Ok(shape)
+}
+
+/// A head track: `t_s,head_x_m,head_y_m`, one row per video frame.
+pub fn read_head_track(path: &Path) -> Result<Vec<TrackedHead>, IoError> {
+    let table = CsvTable::read(path)?;
+    let (t, x, y) = (table.column("t_s")?, table.column("head_x_m")?, table.column("head_y_m")?);
+    (0..table.len())
+        .map(|row| {
+            let sample = TrackedHead {
+                t_s: table.number(row, t),
+                x_m: table.number(row, x),
+                y_m: table.number(row, y),
+            };
+            if sample.t_s.is_finite() && sample.x_m.is_finite() && sample.y_m.is_finite() {
+                Ok(sample)
+            } else {
+                Err(invalid(path, format!("row {}: t_s, head_x_m and head_y_m must be numbers", row + 2)))
+            }
+        })
+        .collect()
+}
+
+/// What identifies a calibration: its file, the resolved scenarios and robot trials, the free
+/// ranges, the terms, the model fingerprint and the version.
+pub fn identity(calibration: &Calibration) -> Value {
+    serde_json::json!({
+        "model_fingerprint": aquamilr_sim::MODEL_FINGERPRINT,
+        "aquamilr_version": env!("CARGO_PKG_VERSION"),
+        "definition": calibration.definition,
+        "base_scenario": calibration.base,
+        "free": calibration.free,
+        "configurations": calibration.configurations,
+        "terms": calibration.terms,
+        "robot_trials": calibration.robot_trials,
+    })
+}
+
+/// The journal of a calibration folder, open for appending.
+pub struct CalibrationJournal {
+    lines: JsonLines<EvaluationRecord>,
+}
+
+impl CalibrationJournal {
+    /// Opens (or starts) the calibration folder `dir` for `calibration`: refuses a folder of
+    /// another calibration or of another model, drops a torn last line, and returns the journal
+    /// with the evaluations already finished.
+    pub fn open(dir: &Path, calibration: &Calibration) -> Result<(Self, Vec<EvaluationRecord>), IoError> {
+        std::fs::create_dir_all(dir).map_err(|reason| IoError::Write { path: dir.to_path_buf(), reason })?;
+        let wanted = identity(calibration);
+        let definition_path = dir.join(DEFINITION);
+        if definition_path.exists() {
+            let found = read_json(&definition_path)?;
+            check_model(dir, &found)?;
+            if found != wanted {
+                return Err(invalid(
+                    dir,
+                    format!(
+                        "this folder holds a different calibration ({}); results are never mixed: use another --out or delete the folder",
+                        first_difference(&found, &wanted, "")
+                    ),
+                ));
+            }
+        } else {
+            let text = serde_json::to_string_pretty(&wanted).expect("serializes") + "\n";
+            write_atomically(&definition_path, text.as_bytes())?;
+        }
+        let (lines, records) = JsonLines::open(&dir.join(JOURNAL))?;
+        Ok((Self { lines }, records))
+    }
+
+    /// Records a finished evaluation, flushed at once.
+    pub fn append(&self, record: &EvaluationRecord) -> Result<(), IoError> {
+        self.lines.append(record)
+    }
+}
+
+/// `best.json`: the best parameters as a partial scenario (every other key at its default),
+/// usable as a scenario file or a sweep's base; its description says where it came from.
+pub fn best_json(calibration: &Calibration, run: &CalibrationRun) -> String {
+    let best = run.best();
+    let mut document = Calibration::overlay(&best.parameters);
+    document["description"] = Value::String(format!(
+        "Calibrated by aquamilr calibrate ({}): evaluation {} of {}, objective {}; the free parameters only, every other key at its default.",
+        calibration.definition.name,
+        best.evaluation,
+        run.fit.len(),
+        best.objective.map_or("not a number".into(), |o| format!("{o:.4}"))
+    ));
+    serde_json::to_string_pretty(&document).expect("serializes") + "\n"
+}
+
+/// `history.csv`: per fitted evaluation, the objective, the best so far, every free parameter
+/// (columns by dotted key) and every fitted term's simulated value (`term_<k>`, k as report.md
+/// numbers them).
+pub fn history_csv(calibration: &Calibration, run: &CalibrationRun) -> Vec<u8> {
+    let fitted: Vec<usize> =
+        (0..calibration.terms.len()).filter(|&k| !calibration.terms[k].held_out).collect();
+    let mut header = vec!["evaluation".to_string(), "objective".into(), "best_objective".into()];
+    header.extend(calibration.free.iter().map(|p| p.key.clone()));
+    header.extend(fitted.iter().map(|k| format!("term_{k}")));
+    let mut writer = csv::Writer::from_writer(Vec::new());
+    writer.write_record(&header).expect("memory");
+    let text = |value: Option<f64>| value.map(|v| v.to_string()).unwrap_or_default();
+    let mut best = f64::INFINITY;
+    for record in &run.fit {
+        best = best.min(record.objective_or_infinite());
+        let mut row = vec![
+            record.evaluation.to_string(),
+            text(record.objective),
+            text(best.is_finite().then_some(best)),
+        ];
+        row.extend(calibration.free.iter().map(|p| record.parameters[&p.key].to_string()));
+        row.extend(fitted.iter().map(|&k| text(record.term(k).and_then(|t| t.simulated))));
+        writer.write_record(row).expect("memory");
+    }
+    writer.into_inner().expect("memory")
+}
+
+/// Writes `best.json`, `history.csv`, `objective.svg`/`.png` and `report.md` into `dir`, each
+/// atomically; returns their paths.
+pub fn write_outputs(
+    dir: &Path,
+    calibration: &Calibration,
+    run: &CalibrationRun,
+) -> Result<Vec<PathBuf>, IoError> {
+    let figure = objective_figure(&calibration.definition.name, run, &dir.join("objective.svg"))?;
+    let png = Rasterizer::new().png(&figure.svg, &dir.join("objective.png"))?;
+    let files: [(&str, Vec<u8>); 5] = [
+        ("best.json", best_json(calibration, run).into_bytes()),
+        ("history.csv", history_csv(calibration, run)),
+        ("objective.svg", figure.svg.into_bytes()),
+        ("objective.png", png),
+        ("report.md", report_markdown(calibration, run).into_bytes()),
+    ];
+    let mut written = Vec::new();
+    for (name, bytes) in files {
+        let path = dir.join(name);
+        write_atomically(&path, &bytes)?;
+        written.push(path);
+    }
+    Ok(written)
+}

@@ -1,0 +1,87 @@
+//! An append-only journal of JSON lines: each record written and flushed as one line the moment
+//! it is finished; on opening, the complete lines are read back and a torn last line (a kill
+//! mid-write) is cut off, so the next record starts on a fresh line.
+
+use std::fs::{File, OpenOptions};
+use std::io::{BufRead, BufReader, Seek, SeekFrom, Write};
+use std::marker::PhantomData;
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+
+use serde::Serialize;
+use serde::de::DeserializeOwned;
+
+use crate::error::IoError;
+
+/// A journal of `T`s, one JSON line each, open for appending from any thread.
+pub struct JsonLines<T> {
+    file: Mutex<File>,
+    path: PathBuf,
+    kind: PhantomData<fn(&T)>,
+}
+
+impl<T: Serialize + DeserializeOwned> JsonLines<T> {
+    /// Opens (or creates) the journal at `path` and returns it with the records it holds: every
+    /// complete line up to the first that is torn or does not parse; the rest is cut off.
+    pub fn open(path: &Path) -> Result<(Self, Vec<T>), IoError> {
+        let read_error = |reason| IoError::Read { path: path.to_path_buf(), reason };
+        let write_error = |reason| IoError::Write { path: path.to_path_buf(), reason };
+        let mut records = Vec::new();
+        let mut good_bytes = 0u64;
+        if path.exists() {
+            let mut reader = BufReader::new(File::open(path).map_err(read_error)?);
+            let mut line = String::new();
+            loop {
+                line.clear();
+                let read = reader.read_line(&mut line).map_err(read_error)?;
+                if read == 0 || !line.ends_with('\n') {
+                    break;
+                }
+                match serde_json::from_str::<T>(line.trim_end()) {
+                    Ok(record) => records.push(record),
+                    Err(_) => break,
+                }
+                good_bytes += read as u64;
+            }
+        }
+        let mut file = OpenOptions::new()
+            .create(true)
+            .read(true)
+            .write(true)
+            .truncate(false)
+            .open(path)
+            .map_err(write_error)?;
+        file.set_len(good_bytes).map_err(write_error)?;
+        file.seek(SeekFrom::End(0)).map_err(write_error)?;
+        Ok((Self { file: Mutex::new(file), path: path.to_path_buf(), kind: PhantomData }, records))
+    }
+
+    /// Appends `record` as one line and flushes it.
+    pub fn append(&self, record: &T) -> Result<(), IoError> {
+        let mut line = serde_json::to_string(record).expect("a journal record serializes");
+        line.push('\n');
+        let mut file = self.file.lock().expect("journal lock");
+        file.write_all(line.as_bytes())
+            .and_then(|_| file.flush())
+            .map_err(|reason| IoError::Write { path: self.path.clone(), reason })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_torn_last_line_is_cut_off_and_the_next_record_starts_clean() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("journal.jsonl");
+        std::fs::write(&path, "[1,2]\n[3,4]\n[5,").unwrap();
+        let (journal, records) = JsonLines::<Vec<u32>>::open(&path).unwrap();
+        assert_eq!(records, vec![vec![1, 2], vec![3, 4]]);
+        journal.append(&vec![6, 7]).unwrap();
+        drop(journal);
+        assert_eq!(std::fs::read_to_string(&path).unwrap(), "[1,2]\n[3,4]\n[6,7]\n");
+        let (_, records) = JsonLines::<Vec<u32>>::open(&path).unwrap();
+        assert_eq!(records.len(), 3);
+    }
+}

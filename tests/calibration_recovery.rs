@@ -1,0 +1,47 @@
+//! Calibration by recovery: "robot" trials made by the simulator at known parameter values
+//! that are not the defaults (axial drag 0.25 instead of 0.1, the servos' loaded speed 35 rpm
+//! instead of 57), then a calibration from the defaults against those trials, must give the
+//! known values back. In open water at 0.15 Hz the two are separable: the servos lag the gait,
+//! so the amplitude the body holds falls with their speed (rms joint angle 26.6 deg at 35 rpm,
+//! 34.7 at 57), and at a given amplitude the speed falls with the axial drag. Open water also
+//! makes a trial independent of its start pose, so the calibration's own seeds (not the robot
+//! trials') give the same distributions and the known values come back to within the
+//! optimizer's resolution: 8 % of the drag, 2 rpm.
+
+mod calibration_support;
+
+use calibration_support::{aquamilr, open_water, robot_trials, write};
+use serde_json::json;
+
+#[test]
+fn known_drag_and_servo_speed_come_back_from_synthetic_robot_trials() {
+    let dir = tempfile::tempdir().unwrap();
+    write(dir.path(), "water.json", &open_water());
+    robot_trials(dir.path(), "water.json", 3, &["fluid.drag_axial=0.25", "servo.no_load_speed_rpm=35"]);
+    write(
+        dir.path(),
+        "calibration.json",
+        &json!({
+            "name": "recovery", "base": "water.json", "seed": 7, "trials": 3,
+            "free": {"fluid.drag_axial": [0.03, 0.5], "servo.no_load_speed_rpm": [20, 61]},
+            "targets": [{"kind": "trials", "path": "robot"}]
+        }),
+    );
+    let output = aquamilr(&["calibrate", "calibration.json", "--budget", "60", "--out", "out"], dir.path());
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    let best: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("out/best.json")).unwrap()).unwrap();
+    let drag = best["fluid"]["drag_axial"].as_f64().unwrap();
+    let speed = best["servo"]["no_load_speed_rpm"].as_f64().unwrap();
+    assert!((drag - 0.25).abs() < 0.02, "axial drag {drag}, known 0.25");
+    assert!((speed - 35.0).abs() < 2.0, "servo speed {speed} rpm, known 35");
+    // The report puts the robot's values beside the default model's and the calibrated one's.
+    let report = std::fs::read_to_string(dir.path().join("out/report.md")).unwrap();
+    assert!(
+        report.contains("rms joint angle") && report.contains("| `fluid.drag_axial` | [0.03, 0.5] | 0.1 |"),
+        "{report}"
+    );
+    for file in ["history.csv", "objective.svg", "objective.png", "journal.jsonl", "definition.json"] {
+        assert!(dir.path().join("out").join(file).is_file(), "{file}");
+    }
+}
