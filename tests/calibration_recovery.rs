@@ -45,3 +45,45 @@ fn known_drag_and_servo_speed_come_back_from_synthetic_robot_trials() {
         assert!(dir.path().join("out").join(file).is_file(), "{file}");
     }
 }
+
+/// The same trials as a robot logs them: `aquamilr hardware run`'s `run.json` and
+/// `trajectory.csv` with the head's track from video (`head_tracking.csv`: `t_s, head_x_m,
+/// head_y_m`); the outcome, distance and speed come from the track with the trial protocol.
+#[test]
+fn hardware_logs_with_a_head_track_recover_the_axial_drag() {
+    let dir = tempfile::tempdir().unwrap();
+    write(dir.path(), "water.json", &open_water());
+    robot_trials(dir.path(), "water.json", 2, &["fluid.drag_axial=0.25"]);
+    for seed in 1..=2 {
+        let folder = dir.path().join(format!("robot/trial-{seed}"));
+        let trial: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(folder.join("trial.json")).unwrap()).unwrap();
+        let run = json!({"mode": "live", "outcome": {"kind": "completed"}, "scenario": trial["scenario"]});
+        std::fs::write(folder.join("run.json"), run.to_string()).unwrap();
+        std::fs::remove_file(folder.join("trial.json")).unwrap();
+        let trajectory = std::fs::read_to_string(folder.join("trajectory.csv")).unwrap();
+        let track: Vec<String> =
+            trajectory.lines().map(|line| line.split(',').take(3).collect::<Vec<_>>().join(",")).collect();
+        std::fs::write(folder.join("head_tracking.csv"), track.join("\n") + "\n").unwrap();
+    }
+    write(
+        dir.path(),
+        "calibration.json",
+        &json!({
+            "name": "hardware", "base": "water.json", "seed": 5, "trials": 2,
+            "free": {"fluid.drag_axial": [0.03, 0.5]},
+            "targets": [{"kind": "trials", "path": "robot"}]
+        }),
+    );
+    let output = aquamilr(&["calibrate", "calibration.json", "--budget", "24", "--out", "out"], dir.path());
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    let best: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("out/best.json")).unwrap()).unwrap();
+    let drag = best["fluid"]["drag_axial"].as_f64().unwrap();
+    assert!((drag - 0.25).abs() < 0.02, "axial drag {drag}, known 0.25");
+    let report = std::fs::read_to_string(dir.path().join("out/report.md")).unwrap();
+    assert!(
+        report.contains("share timeout | = 1") || report.contains("share timeout | 1 (scale"),
+        "{report}"
+    );
+}

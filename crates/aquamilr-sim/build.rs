@@ -26,7 +26,9 @@ fn main() {
     let crate_dir = PathBuf::from(std::env::var("CARGO_MANIFEST_DIR").expect("cargo sets it"));
     let root = crate_dir.join("../..");
     let mut sources = Vec::new();
-    files(&crate_dir.join("src"), &[], &mut sources);
+    // Every path under `root`, so that each is hashed relative to it: the fingerprint must not
+    // depend on where the checkout lies.
+    files(&root.join("crates/aquamilr-sim/src"), &[], &mut sources);
     files(&root.join("crates/aquamilr-control/src"), &["dynamixel", "dynamixel.rs"], &mut sources);
     sources.push(root.join("vendor/rapier2d-f64/aquamilr.patch"));
     sources.push(root.join("vendor/rapier2d-f64/Cargo.toml"));

@@ -1,20 +1,27 @@
-//! `aquamilr reproduce`: the paper's five experiments, their figures and REPORT.md.
+//! `aquamilr reproduce`: the paper's five experiments on the default model and, when there is
+//! one, on the calibrated model; their figures and REPORT.md.
 //!
 //! It runs what is stale: an experiment folder made by this model and complete is reused as it
 //! is; one made by another model (its `definition.json` carries another model fingerprint) is
 //! cleared and run again, and the claims it gave are kept in `previous.json` so REPORT.md can
-//! show what the model change moved. The cost in REPORT.md is what producing the results took,
-//! as each sweep folder records it, never the cost of a run that reused them.
+//! show what the model change moved. A calibrated experiment made with another calibrated
+//! overlay is cleared and run again too. The cost in REPORT.md is what producing the results
+//! took, as each sweep folder records it, never the cost of a run that reused them.
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
+use aquamilr_io::body_table::body_rows;
 use aquamilr_io::paper_report::{
-    ExperimentReport, PreviousClaims, RunCost, read_previous, report_markdown, write_previous, write_report,
+    Calibrated, ExperimentReport, ModelReport, PreviousClaims, RunCost, read_previous, report_markdown,
+    write_previous, write_report,
 };
-use aquamilr_io::sweep_files::{clear, is_stale, load_plan, read_journal};
+use aquamilr_io::sweep_files::{DEFINITION, clear, fingerprint, is_stale, load_plan, read_journal};
+use aquamilr_sweep::calibration::{CalibrationDefinition, Target};
 use aquamilr_sweep::claims::{self, ClaimCheck, Finished};
+use aquamilr_sweep::{Plan, describe};
 use clap::Args;
+use serde_json::Value;
 
 use crate::UsageError;
 use crate::sweep::{default_jobs, execute};
@@ -31,12 +38,20 @@ pub struct ReproduceArgs {
     /// Worker threads [default: every core].
     #[arg(long)]
     jobs: Option<usize>,
-    /// Output folder.
+    /// Output folder (the calibrated model's experiments go to OUT/calibrated/).
     #[arg(long, default_value = "results/paper")]
     out: PathBuf,
     /// Folder of the sweep files.
     #[arg(long, default_value = "scenarios/sweeps")]
     sweeps: PathBuf,
+    /// The calibrated model: a partial scenario (the best.json of `aquamilr calibrate`) whose
+    /// keys are set in every experiment. Without this file only the default model runs.
+    #[arg(long, default_value = "scenarios/calibrated.json")]
+    calibrated: PathBuf,
+    /// The calibration file the calibrated model came from: its targets say which experiments
+    /// were fitted and which held out.
+    #[arg(long, default_value = "scenarios/calibration/paper.json")]
+    calibration: PathBuf,
 }
 
 fn check(name: &str, finished: &Finished) -> Vec<ClaimCheck> {
@@ -60,48 +75,105 @@ fn figures(dir: &Path, base: &Path) -> anyhow::Result<Vec<String>> {
         .collect())
 }
 
-/// Runs the reproduction.
-pub fn run(args: ReproduceArgs) -> anyhow::Result<()> {
-    let jobs = args.jobs.unwrap_or_else(default_jobs);
-    if jobs == 0 || args.trials == 0 {
-        return Err(UsageError(anyhow::anyhow!("--jobs and --trials must be at least 1")).into());
+/// The leaves of a partial scenario document as dotted keys (name and description left out).
+fn dotted_leaves(value: &Value, prefix: &str, leaves: &mut Vec<(String, Value)>) {
+    match value {
+        Value::Object(object) => {
+            for (key, child) in object {
+                if prefix.is_empty() && (key == "name" || key == "description") {
+                    continue;
+                }
+                let path = if prefix.is_empty() { key.clone() } else { format!("{prefix}.{key}") };
+                dotted_leaves(child, &path, leaves);
+            }
+        }
+        other => leaves.push((prefix.to_string(), other.clone())),
     }
-    // Every sweep is validated before any trial runs.
-    let plans = EXPERIMENTS
+}
+
+/// `plan` with the calibrated overlay set on top of its own settings.
+fn with_overlay(plan: &Plan, overlay: &[(String, Value)], file: &Path) -> anyhow::Result<Plan> {
+    let mut definition = plan.definition.clone();
+    for (key, value) in overlay {
+        if definition.grid.contains_key(key) {
+            anyhow::bail!("{}: sets {key}, which the experiment {} varies", file.display(), definition.name);
+        }
+        definition.set.insert(key.clone(), value.clone());
+    }
+    Plan::new(definition, plan.base.clone()).map_err(|e| anyhow::anyhow!("{}: {e}", file.display()))
+}
+
+/// The experiments whose claims the calibration file fits (its paper targets not held out).
+fn fitted_experiments(calibration: &Path) -> Vec<String> {
+    let Ok(definition) = aquamilr_io::read_json(calibration)
+        .map_err(|e| e.to_string())
+        .and_then(|document| CalibrationDefinition::from_value(document).map_err(|e| e.to_string()))
+    else {
+        return Vec::new();
+    };
+    let mut fitted: Vec<String> = definition
+        .targets
         .iter()
-        .map(|name| load_plan(&args.sweeps.join(format!("{name}.json")), Some(args.trials), None))
-        .collect::<Result<Vec<_>, _>>()
-        .map_err(|e| UsageError(e.into()))?;
-    let started = Instant::now();
+        .filter_map(|target| match target {
+            Target::Paper(paper)
+                if !definition.hold_out.contains(&paper.claim) && !paper.experiment.is_empty() =>
+            {
+                Some(paper.experiment.clone())
+            }
+            _ => None,
+        })
+        .collect();
+    fitted.sort_by_key(|e| EXPERIMENTS.iter().position(|x| x == e));
+    fitted.dedup();
+    fitted
+}
+
+/// Runs (what is stale of) one model's experiments into `dir`, adding to `cost` and `ran`.
+fn run_model(
+    dir: &Path,
+    report_dir: &Path,
+    plans: &[Plan],
+    jobs: usize,
+    cost: &mut RunCost,
+    ran: &mut usize,
+) -> anyhow::Result<ModelReport> {
     // Stale folders: keep what the previous model gave, then clear them.
     let mut previous: Option<PreviousClaims> = None;
-    for (name, plan) in EXPERIMENTS.iter().zip(&plans) {
-        let dir = args.out.join(name);
-        if !is_stale(&dir).map_err(|e| UsageError(e.into()))? {
+    for (name, plan) in EXPERIMENTS.iter().zip(plans) {
+        let folder = dir.join(name);
+        if !is_stale(&folder).map_err(|e| UsageError(e.into()))? {
+            let definition = folder.join(DEFINITION);
+            if definition.exists() && aquamilr_io::read_json(&definition)? != fingerprint(plan) {
+                eprintln!(
+                    "{name}: {} holds another definition (another calibrated model?): running it again",
+                    folder.display()
+                );
+                clear(&folder)?;
+            }
             continue;
         }
-        let found = aquamilr_io::read_json(&dir.join(aquamilr_io::sweep_files::DEFINITION))
+        let found = aquamilr_io::read_json(&folder.join(DEFINITION))
             .ok()
             .and_then(|definition| definition["model_fingerprint"].as_str().map(String::from))
             .unwrap_or_else(|| "none".into());
-        let old = read_journal(&dir)?;
+        let old = read_journal(&folder)?;
         let kept =
             previous.get_or_insert_with(|| PreviousClaims { model_fingerprint: found, checks: Vec::new() });
         if old.len() == plan.pairs().len() {
             kept.checks.extend(check(name, &Finished::new(plan, &old)));
         }
-        eprintln!("{name}: the results in {} were made by another model: running it again", dir.display());
-        clear(&dir)?;
+        eprintln!("{name}: the results in {} were made by another model: running it again", folder.display());
+        clear(&folder)?;
     }
     if let Some(previous) = &previous {
-        write_previous(&args.out, previous)?;
+        std::fs::create_dir_all(dir)?;
+        write_previous(dir, previous)?;
     }
-    let (mut ran, mut cost) = (0, RunCost { jobs, trials: 0, wall_time_s: 0.0, simulated_s: 0.0 });
     let mut experiments = Vec::new();
-    for (name, plan) in EXPERIMENTS.iter().zip(&plans) {
-        let dir = args.out.join(name);
-        let execution = execute(plan, &dir, jobs)?;
-        ran += execution.ran;
+    for (name, plan) in EXPERIMENTS.iter().zip(plans) {
+        let folder = dir.join(name);
+        let execution = execute(plan, &folder, jobs)?;
+        *ran += execution.ran;
         cost.trials += execution.cost.trials_run;
         cost.wall_time_s += execution.cost.wall_time_s;
         cost.simulated_s += execution.cost.simulated_s;
@@ -112,25 +184,80 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<()> {
             description: plan.definition.description.clone(),
             trials: plan.definition.trials,
             configurations: plan.configurations.len(),
+            labels: plan.configurations.iter().map(|c| describe(&plan.varied_keys, &c.values)).collect(),
             checks: check(name, &finished),
-            figures: figures(&dir, &args.out)?,
+            figures: figures(&folder, report_dir)?,
+            body: body_rows(&folder, plan)?,
+            mean_speed_m_s: finished.summaries.iter().map(|s| s.speed_m_s.0).collect(),
         });
     }
+    Ok(ModelReport { experiments, previous: read_previous(dir) })
+}
+
+/// Runs the reproduction.
+pub fn run(args: ReproduceArgs) -> anyhow::Result<()> {
+    let jobs = args.jobs.unwrap_or_else(default_jobs);
+    if jobs == 0 || args.trials == 0 {
+        return Err(UsageError(anyhow::anyhow!("--jobs and --trials must be at least 1")).into());
+    }
+    // Every sweep, and the calibrated overlay on each, is validated before any trial runs.
+    let plans = EXPERIMENTS
+        .iter()
+        .map(|name| load_plan(&args.sweeps.join(format!("{name}.json")), Some(args.trials), None))
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(|e| UsageError(e.into()))?;
+    let calibrated = if args.calibrated.is_file() {
+        let document = aquamilr_io::read_json(&args.calibrated).map_err(|e| UsageError(e.into()))?;
+        let mut overlay = Vec::new();
+        dotted_leaves(&document, "", &mut overlay);
+        let plans = plans
+            .iter()
+            .map(|plan| with_overlay(plan, &overlay, &args.calibrated))
+            .collect::<anyhow::Result<Vec<_>>>()
+            .map_err(UsageError)?;
+        let about = Calibrated {
+            file: args.calibrated.display().to_string(),
+            overrides: overlay.iter().map(|(k, v)| format!("--set {k}={v}")).collect(),
+            calibration: if args.calibration.is_file() {
+                args.calibration.display().to_string()
+            } else {
+                String::new()
+            },
+            fitted_experiments: fitted_experiments(&args.calibration),
+            folder: "calibrated".into(),
+        };
+        Some((plans, about))
+    } else {
+        eprintln!("no calibrated model ({} is absent): the default model only", args.calibrated.display());
+        None
+    };
+    let started = Instant::now();
+    let (mut ran, mut cost) = (0, RunCost { jobs, trials: 0, wall_time_s: 0.0, simulated_s: 0.0 });
+    let default = run_model(&args.out, &args.out, &plans, jobs, &mut cost, &mut ran)?;
+    let calibrated = match calibrated {
+        Some((plans, about)) => {
+            let folder = args.out.join(&about.folder);
+            Some((run_model(&folder, &args.out, &plans, jobs, &mut cost, &mut ran)?, about))
+        }
+        None => None,
+    };
     let notes = std::fs::read_to_string(args.sweeps.join("REPORT_NOTES.md")).unwrap_or_default();
-    let previous = read_previous(&args.out);
-    write_report(&args.out, &report_markdown(&experiments, &cost, notes.trim(), previous.as_ref()))?;
+    let markdown = report_markdown(&default, calibrated.as_ref().map(|(m, a)| (m, a)), &cost, notes.trim());
+    write_report(&args.out, &markdown)?;
     let wall_s = started.elapsed().as_secs_f64();
+    let models =
+        if calibrated.is_some() { "the default and the calibrated model" } else { "the default model" };
     if ran == 0 {
         println!(
-            "reproduced {} experiments: all up to date (model {}), no trial run; REPORT.md rewritten -> {}",
-            experiments.len(),
+            "reproduced {} experiments on {models}: all up to date (model {}), no trial run; REPORT.md rewritten -> {}",
+            default.experiments.len(),
             aquamilr_sim::MODEL_FINGERPRINT,
             args.out.join("REPORT.md").display()
         );
     } else {
         println!(
-            "reproduced {} experiments: {ran} trials run in {wall_s:.1} s ({:.1} trials/s) -> {}",
-            experiments.len(),
+            "reproduced {} experiments on {models}: {ran} trials run in {wall_s:.1} s ({:.1} trials/s) -> {}",
+            default.experiments.len(),
             ran as f64 / wall_s.max(1e-9),
             args.out.join("REPORT.md").display()
         );

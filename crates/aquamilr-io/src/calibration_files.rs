@@ -6,7 +6,6 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-use aquamilr_control::JOINT_COUNT;
 use aquamilr_sim::Scenario;
 use aquamilr_sweep::calibration::measure::outcome_named;
 use aquamilr_sweep::calibration::{
@@ -16,6 +15,7 @@ use aquamilr_sweep::calibration::{
 use serde_json::Value;
 
 use crate::CsvTable;
+use crate::body_table::table_shape;
 use crate::calibration_report::report_markdown;
 use crate::error::IoError;
 use crate::figures::{Rasterizer, objective_figure};
@@ -156,20 +156,9 @@ fn read_hardware_trial(folder: &Path) -> Result<RobotTrial, IoError> {
     })
 }
 
-/// The joint angles and G of a `trajectory.csv` (the simulator's or the robot's; empty cells,
-/// an angle the robot could not infer, are left out).
+/// The joint angles and G of a `trajectory.csv` (the simulator's or the robot's).
 pub fn trajectory_shape(path: &Path) -> Result<ShapeStats, IoError> {
-    let table = CsvTable::read(path)?;
-    let columns = |name: &str| -> Result<Vec<usize>, IoError> {
-        (1..=JOINT_COUNT).map(|j| table.column(&format!("{name}_{j}"))).collect()
-    };
-    let (alpha, suggested, g) = (columns("alpha_deg")?, columns("alpha_suggested_deg")?, columns("g")?);
-    let mut shape = ShapeStats::default();
-    for row in 0..table.len() {
-        let values = |cols: &[usize]| cols.iter().map(|&c| table.number(row, c)).collect::<Vec<f64>>();
-        shape.add(&values(&alpha), &values(&suggested), &values(&g));
-    }
-    Ok(shape)
+    table_shape(&CsvTable::read(path)?)
 }
 
 /// A head track: `t_s,head_x_m,head_y_m`, one row per video frame.

@@ -16,6 +16,7 @@
 //! assert_eq!(trajectory::header()[0], "t_s");
 //! ```
 
+pub mod body_table;
 pub mod calibration_files;
 pub mod calibration_report;
 pub mod error;

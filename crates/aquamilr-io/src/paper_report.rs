@@ -1,10 +1,18 @@
 //! `REPORT.md` of a reproduction: for each of the paper's experiments, its claims with the
-//! paper's words beside the simulator's numbers, a verdict and its reason, and the figures.
+//! paper's words beside the simulator's numbers under the default model and, when there is
+//! one, the calibrated model, each with a verdict and its reason (held-out claims flagged);
+//! what the body did in each configuration; the kinematic bound on speed; and the figures.
 
 use std::fmt::Write;
 use std::path::Path;
 
 use aquamilr_sweep::claims::{ClaimCheck, Verdict};
+use aquamilr_sweep::kinematics::{
+    amplitude_for_advance_rad, arc_wavelength_m, heading_amplitude_rad, no_slip_advance_m,
+};
+
+use crate::body_table::BodyRow;
+use crate::figures::labels::number_text;
 
 /// One experiment of the reproduction.
 pub struct ExperimentReport {
@@ -16,10 +24,38 @@ pub struct ExperimentReport {
     pub trials: usize,
     /// Configurations.
     pub configurations: usize,
+    /// Each configuration's settings in words, in order.
+    pub labels: Vec<String>,
     /// The claims checked.
     pub checks: Vec<ClaimCheck>,
     /// Figure files (PNG), relative to the report.
     pub figures: Vec<String>,
+    /// What the body did in trial 0 of each configuration.
+    pub body: Vec<BodyRow>,
+    /// Mean speed over all trials of each configuration, m/s, in order.
+    pub mean_speed_m_s: Vec<f64>,
+}
+
+/// One model's reproduction: its experiments and the claims its previous version gave.
+pub struct ModelReport {
+    /// The experiments, in the paper's order.
+    pub experiments: Vec<ExperimentReport>,
+    /// The claims of the model before it, if its results went stale.
+    pub previous: Option<PreviousClaims>,
+}
+
+/// Where the calibrated model comes from and what it was fitted to.
+pub struct Calibrated {
+    /// The overlay file.
+    pub file: String,
+    /// The overlay as `--set` arguments.
+    pub overrides: Vec<String>,
+    /// The calibration file it came from ("" if unknown).
+    pub calibration: String,
+    /// The experiments whose claims the calibration fitted.
+    pub fitted_experiments: Vec<String>,
+    /// The report's folder for the calibrated experiments, relative to the report.
+    pub folder: String,
 }
 
 /// What producing the results cost: the trials run by every execution that ran some (recorded
@@ -64,31 +100,130 @@ fn escape(text: &str) -> String {
     text.replace('|', "\\|")
 }
 
-/// The markdown text of the report; `previous`, if given, adds a table of every claim under
-/// the previous model and this one.
+fn verdict_counts(model: &ModelReport) -> String {
+    let count =
+        |v: Verdict| model.experiments.iter().flat_map(|e| &e.checks).filter(|c| c.verdict == v).count();
+    format!(
+        "{} reproduced, {} partly, {} not reproduced",
+        count(Verdict::Reproduced),
+        count(Verdict::Partly),
+        count(Verdict::NotReproduced)
+    )
+}
+
+fn find<'a>(model: &'a ModelReport, check: &ClaimCheck) -> Option<&'a ClaimCheck> {
+    model
+        .experiments
+        .iter()
+        .flat_map(|e| &e.checks)
+        .find(|c| c.experiment == check.experiment && c.paper == check.paper)
+}
+
+fn fit_flag(calibrated: Option<&Calibrated>, experiment: &str) -> &'static str {
+    match calibrated {
+        Some(c) if c.fitted_experiments.iter().any(|e| e == experiment) => "fitted",
+        Some(c) if !c.calibration.is_empty() => "**held out**",
+        _ => "-",
+    }
+}
+
+/// The speed section: the kinematic bound from the commanded shape and, for each model, what
+/// the omega sweep's bodies did.
+fn speed_section(out: &mut String, models: &[(&str, &ModelReport)]) {
+    let (segment_m, joints, xi, amplitude_deg) = (0.11, 5, 0.6, 55.0f64);
+    let wavelength = arc_wavelength_m(segment_m, xi, joints);
+    let heading_deg = heading_amplitude_rad(amplitude_deg.to_radians(), xi, joints).to_degrees();
+    let bound = no_slip_advance_m(segment_m, amplitude_deg.to_radians(), xi, joints);
+    let paper_cycle = 0.062 / 0.075;
+    let needed = amplitude_for_advance_rad(paper_cycle, segment_m, xi, joints).map(f64::to_degrees);
+    let needed_heading = needed.map(|a| heading_amplitude_rad(a.to_radians(), xi, joints).to_degrees());
+    let _ = writeln!(out, "## Speed: what the commanded shape allows\n");
+    let _ = writeln!(
+        out,
+        "The paper's 0.062 m/s at 0.075 Hz is **{:.3} m per gait cycle**, {:.0} % of the body's arc wavelength N x segment length / xi = 5 x 0.11 / 0.6 = {wavelength:.3} m. \
+         A body that holds the commanded shape (A = 55 deg: the segments' headings swing +-{heading_deg:.1} deg about the direction of travel, the discrete sum of eq. 1) \
+         slides along its own curve and advances **at most lambda J0({heading_deg:.1} deg) = {bound:.3} m per cycle** without slip (`aquamilr_sweep::kinematics`, computed from the commanded shape). \
+         To advance {:.3} m per cycle without slip, the headings could swing only +-{:.1} deg: the joints would have had to bend **{:.1} deg ({:.0} % of the commanded 55 deg) and the body not slip at all**; \
+         more than {wavelength:.3} m a cycle no shape gives without slipping forward. A gait running faster than nominal would also do it, but the lab code's loop can only run slower than nominal (a late tick delays the clock).\n",
+        paper_cycle,
+        100.0 * paper_cycle / wavelength,
+        paper_cycle,
+        needed_heading.unwrap_or(f64::NAN),
+        needed.unwrap_or(f64::NAN),
+        100.0 * needed.unwrap_or(f64::NAN) / amplitude_deg
+    );
+    let _ = writeln!(
+        out,
+        "What the simulated bodies did in the omega sweep (mean speed over all trials; the rest from trial 0 of each configuration, whose trajectory the sweep keeps). \
+         *Displacement* is start-to-end distance over time, as the paper measures speed; *head path* the length of the head's path over time; \
+         the *amplitude held* is rms(alpha) / rms(alpha_suggested) over the joints and ticks, and the bound beside it is the no-slip advance of a body holding that share of the shape.\n"
+    );
+    let _ = writeln!(
+        out,
+        "| model | omega (Hz) | mean speed (m/s) | per cycle (m) | trial 0: displacement (m/s) | head path (m/s) | amplitude held | no-slip bound at the held amplitude (m/cycle) | trial 0 per cycle / that bound |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- |"
+    );
+    for (label, model) in models {
+        let Some(omega) = model.experiments.iter().find(|e| e.name == "omega_sweep") else { continue };
+        for row in &omega.body {
+            let speed = omega.mean_speed_m_s.get(row.configuration).copied().unwrap_or(f64::NAN);
+            let held_bound =
+                no_slip_advance_m(segment_m, (amplitude_deg * row.amplitude_ratio).to_radians(), xi, joints);
+            let _ = writeln!(
+                out,
+                "| {label} | {} | {speed:.4} | {:.3} | {:.4} | {:.4} | {:.2} | {held_bound:.3} | {:.2} |",
+                number_text(row.omega_hz),
+                speed / row.omega_hz,
+                row.displacement_speed_m_s,
+                row.head_path_speed_m_s,
+                row.amplitude_ratio,
+                row.displacement_speed_m_s / row.omega_hz / held_bound
+            );
+        }
+    }
+    let _ = writeln!(out);
+}
+
+/// The markdown text of the report: the default model always, the calibrated one when given.
 pub fn report_markdown(
-    experiments: &[ExperimentReport],
+    default: &ModelReport,
+    calibrated: Option<(&ModelReport, &Calibrated)>,
     cost: &RunCost,
     notes: &str,
-    previous: Option<&PreviousClaims>,
 ) -> String {
     let mut out = String::new();
-    let count = |v: Verdict| experiments.iter().flat_map(|e| &e.checks).filter(|c| c.verdict == v).count();
     let _ = writeln!(out, "# AquaMILR in simulation: the paper's claims, checked\n");
     let _ = writeln!(
         out,
         "Written by `aquamilr reproduce` (aquamilr {}, model fingerprint `{}`). Every number below comes from the sweep folders beside this file \
-         (`<experiment>/summary.csv`, `trials.csv`, `survival.csv`); the figures are redrawn from them by `aquamilr plot`.\n",
+         (`<experiment>/summary.csv`, `trials.csv`, `survival.csv`, `trajectories/`{}); the figures are redrawn from them by `aquamilr plot`.\n",
         env!("CARGO_PKG_VERSION"),
-        aquamilr_sim::MODEL_FINGERPRINT
+        aquamilr_sim::MODEL_FINGERPRINT,
+        calibrated.map_or(String::new(), |(_, c)| format!(
+            ", and `{}/<experiment>/` for the calibrated model",
+            c.folder
+        ))
     );
-    let _ = writeln!(
-        out,
-        "**Verdicts:** {} reproduced, {} partly, {} not reproduced.\n",
-        count(Verdict::Reproduced),
-        count(Verdict::Partly),
-        count(Verdict::NotReproduced)
-    );
+    let _ = writeln!(out, "**Verdicts, default model:** {}.\n", verdict_counts(default));
+    if let Some((model, about)) = calibrated {
+        let _ = writeln!(out, "**Verdicts, calibrated model:** {}.\n", verdict_counts(model));
+        let _ = writeln!(
+            out,
+            "**The calibrated model** is the default one with `{}` (`{}`{}). It was fitted to the claims of {}; the claims of the other experiments are **held out**: \
+             they test the calibrated model on what it was not fitted to. Its sweeps run on the same seeds as the default model's, not on the calibration's.\n",
+            about.overrides.join(" "),
+            about.file,
+            if about.calibration.is_empty() {
+                String::new()
+            } else {
+                format!(", from `aquamilr calibrate {}`", about.calibration)
+            },
+            if about.fitted_experiments.is_empty() {
+                "no known experiment".into()
+            } else {
+                about.fitted_experiments.join(" and ")
+            }
+        );
+    }
     let _ = writeln!(
         out,
         "**Cost:** {} trials on {} worker threads in {:.1} s of wall time: {:.1} trials/s, {:.0} simulated seconds per wall second.\n",
@@ -101,17 +236,45 @@ pub fn report_markdown(
     if !notes.is_empty() {
         let _ = writeln!(out, "{notes}\n");
     }
-    if let Some(previous) = previous {
+    let about = calibrated.map(|(_, c)| c);
+    if let Some((model, _)) = calibrated {
+        let _ = writeln!(out, "## Every claim: the default model and the calibrated one\n");
         let _ = writeln!(
             out,
-            "## Every claim, under the previous model (`{}`) and this one\n",
+            "| experiment | the paper says | calibration | default model | verdict | calibrated model | verdict |\n| --- | --- | --- | --- | --- | --- | --- |"
+        );
+        for check in default.experiments.iter().flat_map(|e| &e.checks) {
+            let (text, verdict) = find(model, check)
+                .map_or(("(not checked)".into(), "-"), |c| (escape(&c.simulator), c.verdict.word()));
+            let _ = writeln!(
+                out,
+                "| {} | {} | {} | {} | **{}** | {text} | **{verdict}** |",
+                check.experiment,
+                escape(&check.paper),
+                fit_flag(about, &check.experiment),
+                escape(&check.simulator),
+                check.verdict.word()
+            );
+        }
+        let _ = writeln!(out);
+    }
+    let mut models = vec![("default", default)];
+    if let Some((model, _)) = calibrated {
+        models.push(("calibrated", model));
+    }
+    speed_section(&mut out, &models);
+    for (label, model) in &models {
+        let Some(previous) = &model.previous else { continue };
+        let _ = writeln!(
+            out,
+            "## Every claim of the {label} model, under the previous model (`{}`) and this one\n",
             previous.model_fingerprint
         );
         let _ = writeln!(
             out,
             "| experiment | the paper says | previous model | verdict | this model | verdict |\n| --- | --- | --- | --- | --- | --- |"
         );
-        for check in experiments.iter().flat_map(|e| &e.checks) {
+        for check in model.experiments.iter().flat_map(|e| &e.checks) {
             let before =
                 previous.checks.iter().find(|c| c.experiment == check.experiment && c.paper == check.paper);
             let (before_text, before_verdict) = before
@@ -130,33 +293,101 @@ pub fn report_markdown(
         }
         let _ = writeln!(out);
     }
-    for experiment in experiments {
+    for experiment in &default.experiments {
+        let other = calibrated.and_then(|(m, _)| m.experiments.iter().find(|e| e.name == experiment.name));
         let _ = writeln!(out, "## {}\n", experiment.name);
         let _ = writeln!(
             out,
-            "{} ({} configurations, {} trials each.)\n",
-            experiment.description, experiment.configurations, experiment.trials
+            "{} ({} configurations, {} trials each.){}\n",
+            experiment.description,
+            experiment.configurations,
+            experiment.trials,
+            match fit_flag(about, &experiment.name) {
+                "fitted" => " The calibration was fitted to these claims.",
+                "**held out**" => " **Held out**: the calibration never saw these claims.",
+                _ => "",
+            }
         );
-        let _ = writeln!(
-            out,
-            "| the paper says | the simulator gives | verdict | why |\n| --- | --- | --- | --- |"
-        );
-        for check in &experiment.checks {
-            let _ = writeln!(
-                out,
-                "| {} | {} | **{}** | {} |",
-                escape(&check.paper),
-                escape(&check.simulator),
-                check.verdict.word(),
-                escape(&check.reason)
-            );
+        match other {
+            Some(other) => {
+                let _ = writeln!(
+                    out,
+                    "| the paper says | default model | verdict | calibrated model | verdict | why (default; calibrated) |\n| --- | --- | --- | --- | --- | --- |"
+                );
+                for check in &experiment.checks {
+                    let calibrated_check = other.checks.iter().find(|c| c.paper == check.paper);
+                    let _ = writeln!(
+                        out,
+                        "| {} | {} | **{}** | {} | **{}** | {}; {} |",
+                        escape(&check.paper),
+                        escape(&check.simulator),
+                        check.verdict.word(),
+                        calibrated_check.map_or("(not checked)".into(), |c| escape(&c.simulator)),
+                        calibrated_check.map_or("-", |c| c.verdict.word()),
+                        escape(&check.reason),
+                        calibrated_check.map_or("-".into(), |c| escape(&c.reason))
+                    );
+                }
+            }
+            None => {
+                let _ = writeln!(
+                    out,
+                    "| the paper says | the simulator gives | verdict | why |\n| --- | --- | --- | --- |"
+                );
+                for check in &experiment.checks {
+                    let _ = writeln!(
+                        out,
+                        "| {} | {} | **{}** | {} |",
+                        escape(&check.paper),
+                        escape(&check.simulator),
+                        check.verdict.word(),
+                        escape(&check.reason)
+                    );
+                }
+            }
         }
         let _ = writeln!(out);
-        for figure in &experiment.figures {
+        body_table(&mut out, experiment, other);
+        for figure in experiment.figures.iter().chain(other.map(|o| o.figures.as_slice()).unwrap_or(&[])) {
             let _ = writeln!(out, "![{figure}]({figure})\n");
         }
     }
     out
+}
+
+/// What the body did in trial 0 of each configuration, for each model.
+fn body_table(out: &mut String, experiment: &ExperimentReport, other: Option<&ExperimentReport>) {
+    if experiment.body.is_empty() {
+        return;
+    }
+    let _ = writeln!(
+        out,
+        "What the body did (trial 0 of each configuration): the amplitude held (rms alpha / rms alpha_suggested), the head's displacement and path speeds (m/s), the mean G and the mean post contact force (N).\n"
+    );
+    let _ = writeln!(
+        out,
+        "| configuration | model | amplitude held | displacement (m/s) | head path (m/s) | mean G | contact force (N) |\n| --- | --- | --- | --- | --- | --- | --- |"
+    );
+    for row in &experiment.body {
+        let label = experiment.labels.get(row.configuration).cloned().unwrap_or_default();
+        let rows = std::iter::once(("default", row)).chain(
+            other
+                .and_then(|o| o.body.iter().find(|r| r.configuration == row.configuration))
+                .map(|r| ("calibrated", r)),
+        );
+        for (model, row) in rows {
+            let _ = writeln!(
+                out,
+                "| {label} | {model} | {:.2} | {:.4} | {:.4} | {:.2} | {:.2} |",
+                row.amplitude_ratio,
+                row.displacement_speed_m_s,
+                row.head_path_speed_m_s,
+                row.mean_g,
+                row.mean_contact_force_n
+            );
+        }
+    }
+    let _ = writeln!(out);
 }
 
 /// Writes `REPORT.md` into `dir`.

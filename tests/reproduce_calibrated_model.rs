@@ -1,0 +1,66 @@
+//! The reproduction runs the paper's experiments on the default model and on the calibrated
+//! one (a partial scenario, the best.json of `aquamilr calibrate`, set on top of every
+//! experiment), into `OUT/` and `OUT/calibrated/`, and REPORT.md puts both beside the paper
+//! with a verdict each, the claims the calibration never saw flagged as held out, and the
+//! kinematic bound on speed. A calibrated experiment made with another overlay is run again;
+//! the default model's, still current, are reused.
+
+mod sweep_support;
+
+use sweep_support::aquamilr;
+
+#[test]
+fn both_models_are_reported_and_a_new_overlay_reruns_only_the_calibrated_model() {
+    let dir = tempfile::tempdir().unwrap();
+    let root = format!("{}/../..", env!("CARGO_MANIFEST_DIR"));
+    let (sweeps, calibration) =
+        (format!("{root}/scenarios/sweeps"), format!("{root}/scenarios/calibration/paper.json"));
+    std::fs::write(dir.path().join("calibrated.json"), r#"{"lattice": {"friction": 0.2}}"#).unwrap();
+    let args = [
+        "reproduce",
+        "--trials",
+        "1",
+        "--jobs",
+        "2",
+        "--sweeps",
+        sweeps.as_str(),
+        "--out",
+        "paper",
+        "--calibrated",
+        "calibrated.json",
+        "--calibration",
+        calibration.as_str(),
+    ];
+    let first = aquamilr(&args, dir.path());
+    assert!(first.status.success(), "{}", String::from_utf8_lossy(&first.stderr));
+    assert!(
+        String::from_utf8_lossy(&first.stdout).contains("58 trials run"),
+        "{}",
+        String::from_utf8_lossy(&first.stdout)
+    );
+    let report = std::fs::read_to_string(dir.path().join("paper/REPORT.md")).unwrap();
+    for words in [
+        "**Verdicts, default model:**",
+        "**Verdicts, calibrated model:**",
+        "`--set lattice.friction=0.2`",
+        "| xi_sweep | G = 1 traverses over a wider range of xi than G = 0 | **held out** |",
+        "| g_sweep | G = 1 is the most appropriate value",
+        "at most lambda J0(74.7 deg) = 0.567 m per cycle",
+        "calibrated/omega_sweep/survival.png",
+    ] {
+        assert!(report.contains(words), "REPORT.md lacks {words:?}:\n{report}");
+    }
+    let definition =
+        std::fs::read_to_string(dir.path().join("paper/calibrated/g_sweep/definition.json")).unwrap();
+    assert!(definition.contains("\"lattice.friction\": 0.2"), "{definition}");
+
+    std::fs::write(dir.path().join("calibrated.json"), r#"{"lattice": {"friction": 0.25}}"#).unwrap();
+    let second = aquamilr(&args, dir.path());
+    assert!(second.status.success(), "{}", String::from_utf8_lossy(&second.stderr));
+    assert!(
+        String::from_utf8_lossy(&second.stdout).contains("29 trials run"),
+        "{}",
+        String::from_utf8_lossy(&second.stdout)
+    );
+    assert!(String::from_utf8_lossy(&second.stderr).contains("another definition"));
+}
