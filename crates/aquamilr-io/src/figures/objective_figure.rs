@@ -32,7 +32,13 @@ pub fn objective_figure(name: &str, run: &CalibrationRun, path_for_errors: &Path
     }
     let low = points.iter().map(|p| p.1).fold(f64::INFINITY, f64::min);
     let high = points.iter().map(|p| p.1).fold(0.0f64, f64::max);
-    let (low, high) = if low.is_finite() && high > 0.0 { (low / 1.5, high * 1.5) } else { (0.1, 10.0) };
+    // The axis starts at a power of ten: plotters labels a log axis from the first power of ten
+    // in its range upwards.
+    let (low, high) = if low.is_finite() && high > 0.0 {
+        (10f64.powf((low / 1.5).log10().floor()), high * 1.5)
+    } else {
+        (0.1, 10.0)
+    };
     let last = run.fit.len().max(2) as f64 - 1.0;
     let legend = [
         LegendEntry::new("objective of an evaluation", Swatch::Line(colour(0), Some(Marker::Circle))),
