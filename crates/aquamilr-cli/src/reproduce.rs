@@ -11,7 +11,7 @@
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use aquamilr_io::body_table::body_rows;
+use aquamilr_io::body_table::sweep_body;
 use aquamilr_io::paper_report::{
     Calibrated, ExperimentReport, ModelReport, PreviousClaims, RunCost, read_previous, report_markdown,
     write_previous, write_report,
@@ -187,7 +187,7 @@ fn run_model(
             labels: plan.configurations.iter().map(|c| describe(&plan.varied_keys, &c.values)).collect(),
             checks: check(name, &finished),
             figures: figures(&folder, report_dir)?,
-            body: body_rows(&folder, plan)?,
+            body: sweep_body(&folder, plan)?,
             mean_speed_m_s: finished.summaries.iter().map(|s| s.speed_m_s.0).collect(),
         });
     }

@@ -87,3 +87,95 @@ pub fn body_rows(dir: &Path, plan: &Plan) -> Result<Vec<BodyRow>, IoError> {
     }
     Ok(rows)
 }
+
+/// The file that keeps a sweep folder's body rows, so that a report can be rewritten where the
+/// trajectories are not kept (they are large and not committed).
+pub const BODY_CSV: &str = "body.csv";
+
+const BODY_COLUMNS: [&str; 7] = [
+    "configuration",
+    "omega_hz",
+    "amplitude_ratio",
+    "displacement_speed_m_s",
+    "head_path_speed_m_s",
+    "mean_g",
+    "mean_contact_force_n",
+];
+
+/// Writes `rows` to `dir/body.csv`, atomically.
+pub fn write_body_csv(dir: &Path, rows: &[BodyRow]) -> Result<(), IoError> {
+    let mut writer = csv::Writer::from_writer(Vec::new());
+    writer.write_record(BODY_COLUMNS).expect("memory");
+    for row in rows {
+        let cells = [
+            row.omega_hz,
+            row.amplitude_ratio,
+            row.displacement_speed_m_s,
+            row.head_path_speed_m_s,
+            row.mean_g,
+            row.mean_contact_force_n,
+        ];
+        let mut record = vec![row.configuration.to_string()];
+        record.extend(cells.iter().map(f64::to_string));
+        writer.write_record(record).expect("memory");
+    }
+    crate::write_atomically(&dir.join(BODY_CSV), &writer.into_inner().expect("memory"))
+}
+
+/// The rows kept in `dir/body.csv` (none if there is no such file).
+pub fn read_body_csv(dir: &Path) -> Result<Vec<BodyRow>, IoError> {
+    let path = dir.join(BODY_CSV);
+    if !path.is_file() {
+        return Ok(Vec::new());
+    }
+    let table = CsvTable::read(&path)?;
+    let columns = BODY_COLUMNS.iter().map(|c| table.column(c)).collect::<Result<Vec<_>, _>>()?;
+    Ok((0..table.len())
+        .map(|row| {
+            let number = |k: usize| table.number(row, columns[k]);
+            BodyRow {
+                configuration: table.text(row, columns[0]).parse().unwrap_or(usize::MAX),
+                omega_hz: number(1),
+                amplitude_ratio: number(2),
+                displacement_speed_m_s: number(3),
+                head_path_speed_m_s: number(4),
+                mean_g: number(5),
+                mean_contact_force_n: number(6),
+            }
+        })
+        .collect())
+}
+
+/// The body rows of a finished sweep folder: from its trajectories when it keeps every one
+/// (and then kept in `body.csv` too), else from `body.csv`.
+pub fn sweep_body(dir: &Path, plan: &Plan) -> Result<Vec<BodyRow>, IoError> {
+    let rows = body_rows(dir, plan)?;
+    if rows.len() == plan.configurations.len() {
+        write_body_csv(dir, &rows)?;
+        Ok(rows)
+    } else {
+        read_body_csv(dir)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn body_rows_survive_their_file() {
+        let dir = tempfile::tempdir().unwrap();
+        let rows = vec![BodyRow {
+            configuration: 3,
+            omega_hz: 0.075,
+            amplitude_ratio: 0.93,
+            displacement_speed_m_s: 0.0354,
+            head_path_speed_m_s: 0.0455,
+            mean_g: 1.0,
+            mean_contact_force_n: 0.12,
+        }];
+        write_body_csv(dir.path(), &rows).unwrap();
+        assert_eq!(read_body_csv(dir.path()).unwrap(), rows);
+        assert!(read_body_csv(&dir.path().join("none")).unwrap().is_empty());
+    }
+}

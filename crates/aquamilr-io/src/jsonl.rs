@@ -21,29 +21,43 @@ pub struct JsonLines<T> {
 }
 
 impl<T: Serialize + DeserializeOwned> JsonLines<T> {
+    /// The records of the journal at `path` (none if it does not exist): every complete line up
+    /// to the first that is torn or does not parse, and the length in bytes of those lines.
+    fn read_prefix(path: &Path) -> Result<(Vec<T>, u64), IoError> {
+        let read_error = |reason| IoError::Read { path: path.to_path_buf(), reason };
+        let (mut records, mut good_bytes) = (Vec::new(), 0u64);
+        let file = match File::open(path) {
+            Ok(file) => file,
+            Err(error) if error.kind() == std::io::ErrorKind::NotFound => return Ok((records, 0)),
+            Err(reason) => return Err(read_error(reason)),
+        };
+        let mut reader = BufReader::new(file);
+        let mut line = String::new();
+        loop {
+            line.clear();
+            let read = reader.read_line(&mut line).map_err(read_error)?;
+            if read == 0 || !line.ends_with('\n') {
+                break;
+            }
+            match serde_json::from_str::<T>(line.trim_end()) {
+                Ok(record) => records.push(record),
+                Err(_) => break,
+            }
+            good_bytes += read as u64;
+        }
+        Ok((records, good_bytes))
+    }
+
+    /// The records of the journal at `path`, read only (none if it does not exist).
+    pub fn read(path: &Path) -> Result<Vec<T>, IoError> {
+        Ok(Self::read_prefix(path)?.0)
+    }
+
     /// Opens (or creates) the journal at `path` and returns it with the records it holds: every
     /// complete line up to the first that is torn or does not parse; the rest is cut off.
     pub fn open(path: &Path) -> Result<(Self, Vec<T>), IoError> {
-        let read_error = |reason| IoError::Read { path: path.to_path_buf(), reason };
         let write_error = |reason| IoError::Write { path: path.to_path_buf(), reason };
-        let mut records = Vec::new();
-        let mut good_bytes = 0u64;
-        if path.exists() {
-            let mut reader = BufReader::new(File::open(path).map_err(read_error)?);
-            let mut line = String::new();
-            loop {
-                line.clear();
-                let read = reader.read_line(&mut line).map_err(read_error)?;
-                if read == 0 || !line.ends_with('\n') {
-                    break;
-                }
-                match serde_json::from_str::<T>(line.trim_end()) {
-                    Ok(record) => records.push(record),
-                    Err(_) => break,
-                }
-                good_bytes += read as u64;
-            }
-        }
+        let (records, good_bytes) = Self::read_prefix(path)?;
         let mut file = OpenOptions::new()
             .create(true)
             .read(true)

@@ -3,16 +3,14 @@
 //! finishes, so nothing finished is lost), the trajectories kept for figures, and, when the
 //! sweep is complete, trials.csv, summary.csv, survival.csv and sweep.json.
 
-use std::fs::{File, OpenOptions};
-use std::io::{BufRead, BufReader, Write};
 use std::path::{Path, PathBuf};
-use std::sync::Mutex;
 
 use aquamilr_sim::{Outcome, TickRecord};
 use aquamilr_sweep::{Plan, SweepDefinition, TrialRecord, record, stats::SurvivalPoint};
 use serde_json::Value;
 
 use crate::error::IoError;
+use crate::jsonl::JsonLines;
 use crate::scenario_file::{load_scenario, read_json};
 use crate::trajectory;
 use crate::trial_output::write_atomically;
@@ -155,19 +153,7 @@ pub fn sweep_json_plan(dir: &Path) -> Result<Plan, IoError> {
 
 /// The finished trials journalled in `dir` (complete lines only), sorted.
 pub fn read_journal(dir: &Path) -> Result<Vec<TrialRecord>, IoError> {
-    let path = dir.join(JOURNAL);
-    let text = match std::fs::read_to_string(&path) {
-        Ok(text) => text,
-        Err(error) if error.kind() == std::io::ErrorKind::NotFound => String::new(),
-        Err(reason) => return Err(IoError::Read { path, reason }),
-    };
-    let mut records = Vec::new();
-    for line in text.split_inclusive('\n').filter(|l| l.ends_with('\n')) {
-        match serde_json::from_str::<TrialRecord>(line.trim_end()) {
-            Ok(record) => records.push(record),
-            Err(_) => break,
-        }
-    }
+    let mut records = JsonLines::<TrialRecord>::read(&dir.join(JOURNAL))?;
     records.sort_by_key(|r| (r.configuration, r.trial));
     records.dedup_by_key(|r| (r.configuration, r.trial));
     Ok(records)
@@ -282,7 +268,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<(Plan, Vec<TrialRecord>), I
 
 /// The journal of a sweep folder, open for appending.
 pub struct Journal {
-    file: Mutex<File>,
+    lines: JsonLines<TrialRecord>,
     dir: PathBuf,
 }
 
@@ -311,46 +297,12 @@ impl Journal {
             let text = serde_json::to_string_pretty(&wanted).expect("serializes") + "\n";
             write_atomically(&definition_path, text.as_bytes())?;
         }
-        let journal_path = dir.join(JOURNAL);
-        let mut records = Vec::new();
-        let mut good_bytes = 0u64;
-        if journal_path.exists() {
-            let file = File::open(&journal_path)
-                .map_err(|reason| IoError::Read { path: journal_path.clone(), reason })?;
-            let mut reader = BufReader::new(file);
-            let mut line = String::new();
-            loop {
-                line.clear();
-                let read = reader
-                    .read_line(&mut line)
-                    .map_err(|reason| IoError::Read { path: journal_path.clone(), reason })?;
-                if read == 0 || !line.ends_with('\n') {
-                    break;
-                }
-                match serde_json::from_str::<TrialRecord>(line.trim_end()) {
-                    Ok(record) => records.push(record),
-                    Err(_) => break,
-                }
-                good_bytes += read as u64;
-            }
-        }
-        let file = OpenOptions::new()
-            .create(true)
-            .read(true)
-            .write(true)
-            .truncate(false)
-            .open(&journal_path)
-            .map_err(|reason| IoError::Write { path: journal_path.clone(), reason })?;
-        // Drop anything after the last complete line: a trial killed mid-write runs again.
-        file.set_len(good_bytes).map_err(|reason| IoError::Write { path: journal_path.clone(), reason })?;
-        let mut file = file;
-        use std::io::Seek;
-        file.seek(std::io::SeekFrom::End(0))
-            .map_err(|reason| IoError::Write { path: journal_path.clone(), reason })?;
+        // A trial killed mid-write (a torn last line) runs again.
+        let (lines, mut records) = JsonLines::<TrialRecord>::open(&dir.join(JOURNAL))?;
         records.retain(|r| r.configuration < plan.configurations.len() && r.trial < plan.definition.trials);
         records.sort_by_key(|r| (r.configuration, r.trial));
         records.dedup_by_key(|r| (r.configuration, r.trial));
-        Ok((Self { file: Mutex::new(file), dir: dir.to_path_buf() }, records))
+        Ok((Self { lines, dir: dir.to_path_buf() }, records))
     }
 
     /// Records a finished trial: first its trajectory (trial 0 of each configuration), then
@@ -359,13 +311,7 @@ impl Journal {
         if let Some(ticks) = ticks {
             write_atomically(&trajectory_path(&self.dir, record.configuration), &trajectory::to_csv(ticks))?;
         }
-        let mut line = serde_json::to_string(record).expect("serializes");
-        line.push('\n');
-        let path = self.dir.join(JOURNAL);
-        let mut file = self.file.lock().expect("journal lock");
-        file.write_all(line.as_bytes())
-            .and_then(|_| file.flush())
-            .map_err(|reason| IoError::Write { path, reason })
+        self.lines.append(record)
     }
 }
 

@@ -247,7 +247,7 @@ pub fn xi_sweep(sweep: &Finished) -> Vec<ClaimCheck> {
             simulator: above.iter().map(|(g, v, s)| format!("xi = {v}, G = {g}: {}", rate(s))).collect::<Vec<_>>().join("; "),
             verdict: if any { Verdict::NotReproduced } else { Verdict::Reproduced },
             reason: if any {
-                "at xi = 1.2 the simulated body still traverses: its short wave pushes off posts enough".into()
+                "at xi = 1.2 the simulated body still traverses (what it does there: the body table below)".into()
             } else {
                 "no trial traverses at xi = 1.2".into()
             },

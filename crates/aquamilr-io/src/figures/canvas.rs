@@ -5,6 +5,7 @@ use std::ops::Range;
 use std::path::Path;
 
 use plotters::coord::Shift;
+use plotters::coord::ranged1d::AsRangedCoord;
 use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 
@@ -100,8 +101,11 @@ pub fn framed_svg(
     Ok(svg)
 }
 
+/// A chart over coordinates `X` × `Y`, drawn on SVG.
+pub type ChartOver<'a, 'b, X, Y> = ChartContext<'a, SVGBackend<'b>, Cartesian2d<X, Y>>;
+
 /// A chart with numeric axes, drawn on SVG.
-pub type Chart<'a, 'b> = ChartContext<'a, SVGBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+pub type Chart<'a, 'b> = ChartOver<'a, 'b, RangedCoordf64, RangedCoordf64>;
 
 /// A chart over `x` × `y` in `area`, with room for tick labels and axis names.
 pub fn chart_on<'a, 'b>(
@@ -110,6 +114,16 @@ pub fn chart_on<'a, 'b>(
     y: Range<f64>,
     path_for_errors: &Path,
 ) -> Result<Chart<'a, 'b>, IoError> {
+    chart_with(area, x, y, path_for_errors)
+}
+
+/// As [`chart_on`], for any coordinates (a log axis, say).
+pub fn chart_with<'a, 'b, X: AsRangedCoord, Y: AsRangedCoord>(
+    area: &'a DrawingArea<SVGBackend<'b>, Shift>,
+    x: X,
+    y: Y,
+    path_for_errors: &Path,
+) -> Result<ChartOver<'a, 'b, X::CoordDescType, Y::CoordDescType>, IoError> {
     ChartBuilder::on(area)
         .margin_top(8)
         .margin_right(24)

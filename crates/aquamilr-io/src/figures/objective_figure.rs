@@ -7,7 +7,7 @@ use aquamilr_sweep::calibration::CalibrationRun;
 use plotters::prelude::*;
 
 use super::canvas::{
-    AXIS_NAME_PX, FONT, Figure, GRID_BOLD, GRID_LIGHT, PLOT_PX, TICK_PX, draw_failure, framed_svg,
+    AXIS_NAME_PX, FONT, Figure, GRID_BOLD, GRID_LIGHT, PLOT_PX, TICK_PX, chart_with, draw_failure, framed_svg,
 };
 use super::labels::number_text;
 use super::legend::{LegendEntry, Swatch};
@@ -48,15 +48,7 @@ pub fn objective_figure(name: &str, run: &CalibrationRun, path_for_errors: &Path
     ];
     let title = format!("calibration {name}: objective over evaluations");
     let svg = framed_svg(path_for_errors, &title, PLOT_PX, &legend, |area| {
-        let mut chart = ChartBuilder::on(area)
-            .margin_top(8)
-            .margin_right(24)
-            .margin_left(8)
-            .margin_bottom(4)
-            .x_label_area_size(52)
-            .y_label_area_size(68)
-            .build_cartesian_2d(-0.5..last + 0.5, (low..high).log_scale())
-            .map_err(|e| fail(&e))?;
+        let mut chart = chart_with(area, -0.5..last + 0.5, (low..high).log_scale(), path_for_errors)?;
         chart
             .configure_mesh()
             .x_desc("evaluation")
