@@ -24,6 +24,11 @@ impl Outcome {
     pub const ALL: [Outcome; 4] =
         [Outcome::Traversed, Outcome::Jammed, Outcome::MotorFailure, Outcome::Timeout];
 
+    /// The outcome named `name` in files, if any.
+    pub fn from_name(name: &str) -> Option<Outcome> {
+        Outcome::ALL.into_iter().find(|outcome| outcome.name() == name)
+    }
+
     /// The outcome's name in files (`traversed`, `jammed`, `motor_failure`, `timeout`).
     pub fn name(self) -> &'static str {
         match self {

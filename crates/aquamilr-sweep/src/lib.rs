@@ -21,10 +21,12 @@
 //! ```
 
 pub mod batch;
+pub mod calibration;
 pub mod claims;
 pub mod convergence;
 pub mod definition;
 pub mod error;
+pub mod kinematics;
 pub mod record;
 pub mod runner;
 pub mod stats;
