@@ -2,7 +2,7 @@
 //! reproduction whose folders were all made by this model runs no trial and writes the same
 //! REPORT.md, cost line included (the cost is what producing the results took, as the folders
 //! record it). A folder made by another model is cleared and run again, and the claims it gave
-//! are kept in `previous.json` and shown beside this model's in REPORT.md.
+//! are kept in `previous.json` and shown beside this model's in REPORT.md (one line when none moved).
 
 mod sweep_support;
 
@@ -53,5 +53,20 @@ fn a_second_reproduction_runs_nothing_and_a_stale_experiment_runs_again() {
     let report = std::fs::read_to_string(dir.path().join("paper/REPORT.md")).unwrap();
     assert!(report.contains("under the previous model (`00000000deadbeef`)"), "{report}");
     assert!(report.contains("**Cost:** 29 trials"), "the controller's 2 trials replace its 2: {report}");
-    assert!(dir.path().join("paper/previous.json").exists());
+    // Same seeds, same simulation: nothing moved, so no table of identical rows.
+    assert!(report.contains("gave the same numbers and the same verdict for every claim"), "{report}");
+    assert!(!report.contains("| experiment | the paper says | previous model |"), "{report}");
+    let previous = dir.path().join("paper/previous.json");
+    assert!(previous.exists());
+
+    // A claim that did move is shown beside the new one.
+    let mut stored: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&previous).unwrap()).unwrap();
+    stored["checks"][0]["simulator"] = serde_json::json!("what the other model said");
+    std::fs::write(&previous, serde_json::to_string(&stored).unwrap()).unwrap();
+    let fourth = aquamilr(&args, dir.path());
+    assert!(fourth.status.success(), "{}", String::from_utf8_lossy(&fourth.stderr));
+    let report = std::fs::read_to_string(dir.path().join("paper/REPORT.md")).unwrap();
+    assert!(report.contains("| experiment | the paper says | previous model |"), "{report}");
+    assert!(report.contains("what the other model said"), "{report}");
 }

@@ -270,23 +270,43 @@ pub fn report_markdown(
             "## Every claim of the {label} model, under the previous model (`{}`) and this one\n",
             previous.model_fingerprint
         );
+        // `previous.json` holds the claims of the experiments that were run again; the others
+        // were not stale and have nothing to compare with.
+        let pairs: Vec<_> = model
+            .experiments
+            .iter()
+            .flat_map(|e| &e.checks)
+            .filter_map(|check| {
+                previous
+                    .checks
+                    .iter()
+                    .find(|c| c.experiment == check.experiment && c.paper == check.paper)
+                    .map(|before| (before, check))
+            })
+            .collect();
+        if pairs
+            .iter()
+            .all(|(before, check)| before.simulator == check.simulator && before.verdict == check.verdict)
+        {
+            let _ = writeln!(
+                out,
+                "The previous model gave the same numbers and the same verdict for every claim it was checked on ({} claims): the change between the two did not move these results.\n",
+                pairs.len()
+            );
+            continue;
+        }
         let _ = writeln!(
             out,
             "| experiment | the paper says | previous model | verdict | this model | verdict |\n| --- | --- | --- | --- | --- | --- |"
         );
-        for check in model.experiments.iter().flat_map(|e| &e.checks) {
-            let before =
-                previous.checks.iter().find(|c| c.experiment == check.experiment && c.paper == check.paper);
-            let (before_text, before_verdict) = before
-                .map(|c| (escape(&c.simulator), c.verdict.word()))
-                .unwrap_or(("(not checked)".into(), "-"));
+        for (before, check) in pairs {
             let _ = writeln!(
                 out,
                 "| {} | {} | {} | {} | {} | **{}** |",
                 check.experiment,
                 escape(&check.paper),
-                before_text,
-                before_verdict,
+                escape(&before.simulator),
+                before.verdict.word(),
                 escape(&check.simulator),
                 check.verdict.word()
             );
