@@ -130,10 +130,22 @@ fn read_simulated_trial(folder: &Path) -> Result<RobotTrial, IoError> {
 fn read_hardware_trial(folder: &Path) -> Result<RobotTrial, IoError> {
     let path = folder.join("run.json");
     let run = read_json(&path)?;
-    let document = resolved_scenario(&path, &run["scenario"])?;
-    let scenario = Scenario::from_value(document.clone()).expect("just validated");
+    let mut document = resolved_scenario(&path, &run["scenario"])?;
+    let mut scenario = Scenario::from_value(document.clone()).expect("just validated");
     let faulted = run["outcome"]["kind"] == "faulted";
     let overload = faulted && run["outcome"]["cause"].as_str().is_some_and(|c| c.contains("overload"));
+    // A run cut short (`--duration`, stopped by hand at a tick, or a fault of the bus or the
+    // host) is simulated for as long as it ran: a timeout then means the same for the robot and
+    // the simulator. An overload is an outcome, a motor failure: those trials run the protocol.
+    let ran_s = match run["outcome"]["kind"].as_str() {
+        Some("stopped") => run["ticks_run"].as_f64().map(|ticks| ticks / scenario.control.rate_hz),
+        Some("faulted") if !overload => run["outcome"]["t_s"].as_f64(),
+        _ => run["duration_s"].as_f64(),
+    };
+    if let Some(ran_s) = ran_s.filter(|&s| s > 0.0 && s < scenario.trial.max_time_s) {
+        scenario.trial.max_time_s = ran_s;
+        document = serde_json::to_value(&scenario).expect("a scenario always serializes");
+    }
     let track_path = folder.join(HEAD_TRACKING);
     if !track_path.is_file() {
         return Err(invalid(
@@ -299,4 +311,68 @@ pub fn write_outputs(
         written.push(path);
     }
     Ok(written)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A hardware-run folder: `run.json` with `outcome` and the planned `duration_s`, a head
+    /// track that stays in the region and moves, and a one-row trajectory.
+    fn hardware_run(dir: &Path, outcome: Value, duration_s: f64, ticks_run: u64) {
+        let scenario = Scenario::from_value(serde_json::json!({})).expect("the defaults are valid");
+        let run = serde_json::json!({
+            "mode": "live", "outcome": outcome, "duration_s": duration_s, "ticks_run": ticks_run,
+            "scenario": serde_json::to_value(&scenario).unwrap(),
+        });
+        std::fs::create_dir_all(dir).unwrap();
+        std::fs::write(dir.join("run.json"), run.to_string()).unwrap();
+        let track: String =
+            (0..=80).map(|k| format!("{},{},1.0\n", k as f64 * 0.1, 0.6 + 0.002 * k as f64)).collect();
+        std::fs::write(dir.join(HEAD_TRACKING), format!("t_s,head_x_m,head_y_m\n{track}")).unwrap();
+        let joints = |name: &str| (1..=5).map(|j| format!("{name}_{j}")).collect::<Vec<_>>().join(",");
+        std::fs::write(
+            dir.join("trajectory.csv"),
+            format!(
+                "t_s,{},{},{}\n0,{}\n",
+                joints("alpha_deg"),
+                joints("alpha_suggested_deg"),
+                joints("g"),
+                ["10"; 15].join(",")
+            ),
+        )
+        .unwrap();
+    }
+
+    fn max_time_s(trial: &RobotTrial) -> f64 {
+        trial.scenario["trial"]["max_time_s"].as_f64().unwrap()
+    }
+
+    #[test]
+    fn a_run_cut_short_is_simulated_for_as_long_as_it_ran() {
+        let dir = tempfile::tempdir().unwrap();
+        let root = dir.path();
+        hardware_run(&root.join("a-duration"), serde_json::json!({"kind": "completed"}), 8.0, 160);
+        hardware_run(
+            &root.join("b-stopped"),
+            serde_json::json!({"kind": "stopped", "tick": 100}),
+            240.0,
+            100,
+        );
+        let bus = serde_json::json!({"kind": "faulted", "t_s": 3.5, "cause": "servos [5] missed 10 consecutive reads"});
+        hardware_run(&root.join("c-bus-fault"), bus, 240.0, 70);
+        let overload = serde_json::json!({"kind": "faulted", "t_s": 3.5, "cause": "hardware error on servo 9: overload (0x20)"});
+        hardware_run(&root.join("d-overload"), overload, 240.0, 70);
+        hardware_run(&root.join("e-whole"), serde_json::json!({"kind": "completed"}), 240.0, 4800);
+        let trials = read_robot_trials(root).unwrap();
+        let lengths: Vec<f64> = trials.iter().map(max_time_s).collect();
+        // --duration 8; stopped at tick 100 of a 20 Hz loop; a bus fault at 3.5 s; an overload
+        // is a motor failure and runs the protocol; a whole run keeps it.
+        assert_eq!(lengths, [8.0, 5.0, 3.5, 240.0, 240.0]);
+        let outcomes: Vec<Outcome> = trials.iter().map(|t| t.outcome).collect();
+        assert_eq!(
+            outcomes,
+            [Outcome::Timeout, Outcome::Timeout, Outcome::Timeout, Outcome::MotorFailure, Outcome::Timeout]
+        );
+    }
 }

@@ -110,7 +110,7 @@ pub fn run(args: RobotRunArgs) -> anyhow::Result<()> {
         run_loop(&mut controller, started, &mut aquamilr_control::RealTimeClock::new(), duration_s, &mut log);
 
     let reason = why_it_stopped(&report, &log, &robot);
-    write_summary(&log_dir, &scenario, &robot, mode, &report, reason.as_deref())?;
+    write_summary(&log_dir, &scenario, &robot, mode, &report, reason.as_deref(), duration_s)?;
     let shutdown = &report.shutdown;
     // What happened first, then the torque state.
     let torque = if shutdown.all_confirmed() {
@@ -220,6 +220,7 @@ fn write_summary(
     mode: StartMode,
     report: &RunReport<csv::Error>,
     reason: Option<&str>,
+    duration_s: f64,
 ) -> anyhow::Result<()> {
     let mut outcome = match &report.outcome {
         LoopEnd::Completed => json!({"kind": "completed"}),
@@ -243,6 +244,7 @@ fn write_summary(
         "aquamilr_version": env!("CARGO_PKG_VERSION"),
         "mode": if mode == StartMode::DryRun { "dry_run" } else { "live" },
         "outcome": outcome,
+        "duration_s": duration_s,
         "ticks_run": report.ticks_run,
         "overruns": overruns,
         "replies": {
