@@ -104,3 +104,35 @@ fn bad_calibration_files_are_refused_before_any_trial() {
         &["free.lattice.friction", "outside"],
     );
 }
+
+/// A file whose ranges are valid at their ends can still hold points the scenario refuses:
+/// `servo.load_window_s` must be a whole number of physics steps (5 ms), so 0.05 and 0.1 are
+/// allowed and most points between are not. Such a candidate is journalled as refused and
+/// scored infinitely bad; the calibration finishes, and a rerun replays it (before, the run
+/// stopped at the first such point with exit 1, and so did every rerun).
+#[test]
+fn a_candidate_the_scenario_refuses_is_scored_and_the_fit_goes_on() {
+    let dir = tempfile::tempdir().unwrap();
+    write(dir.path(), "water.json", &calibration_support::open_water());
+    write(
+        dir.path(),
+        "calibration.json",
+        &json!({"name": "window", "base": "water.json", "seed": 1, "trials": 1,
+                "free": {"servo.load_window_s": [0.05, 0.1]},
+                "targets": [{"claim": "swims", "measure": "mean_speed_m_s", "value": 0.05,
+                             "tolerance": 0.01, "source": "a test"}]}),
+    );
+    let args = ["calibrate", "calibration.json", "--budget", "6", "--out", "out"];
+    let output = aquamilr(&args, dir.path());
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    let journal = std::fs::read_to_string(dir.path().join("out/journal.jsonl")).unwrap();
+    let refused = journal.lines().filter(|line| line.contains("\"rejected\"")).count();
+    assert!(refused >= 1 && journal.lines().count() == 6, "{journal}");
+    assert!(journal.contains("whole number"), "the journal says why: {journal}");
+    let report = std::fs::read_to_string(dir.path().join("out/report.md")).unwrap();
+    assert!(report.contains(&format!("**Refused candidates:** {refused} of 6 evaluations")), "{report}");
+    let best = std::fs::read_to_string(dir.path().join("out/best.json")).unwrap();
+    let again = aquamilr(&args, dir.path());
+    assert!(again.status.success(), "{}", String::from_utf8_lossy(&again.stderr));
+    assert_eq!(std::fs::read_to_string(dir.path().join("out/best.json")).unwrap(), best, "replayed");
+}

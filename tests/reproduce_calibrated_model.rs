@@ -64,3 +64,30 @@ fn both_models_are_reported_and_a_new_overlay_reruns_only_the_calibrated_model()
     );
     assert!(String::from_utf8_lossy(&second.stderr).contains("another definition"));
 }
+
+/// A calibration file that is there but broken is refused before any trial runs: read as no
+/// file, it would flag every claim "held out".
+#[test]
+fn a_broken_calibration_file_is_refused_before_any_trial() {
+    let dir = tempfile::tempdir().unwrap();
+    let sweeps = format!("{}/../../scenarios/sweeps", env!("CARGO_MANIFEST_DIR"));
+    std::fs::write(dir.path().join("calibrated.json"), r#"{"lattice": {"friction": 0.2}}"#).unwrap();
+    std::fs::write(dir.path().join("calibration.json"), r#"{"name": "paper", "free": {}"#).unwrap();
+    let args = [
+        "reproduce",
+        "--trials",
+        "1",
+        "--sweeps",
+        sweeps.as_str(),
+        "--out",
+        "paper",
+        "--calibrated",
+        "calibrated.json",
+        "--calibration",
+        "calibration.json",
+    ];
+    let output = aquamilr(&args, dir.path());
+    assert_eq!(output.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&output.stderr).contains("calibration.json"));
+    assert!(!dir.path().join("paper").exists(), "no trial ran");
+}

@@ -87,7 +87,10 @@ impl Progress {
                     self.label,
                     state.0,
                     self.budget,
-                    record.objective.map_or("-".into(), |o| format!("{o:.4}"))
+                    match (&record.rejected, record.objective) {
+                        (Some(_), _) => "refused (parameters outside what the scenario allows)".into(),
+                        (None, objective) => objective.map_or("-".into(), |o| format!("{o:.4}")),
+                    }
                 );
             }
             None => {}

@@ -13,8 +13,8 @@ use std::time::Instant;
 
 use aquamilr_io::body_table::sweep_body;
 use aquamilr_io::paper_report::{
-    Calibrated, ExperimentReport, ModelReport, PreviousClaims, RunCost, read_previous, report_markdown,
-    write_previous, write_report,
+    Calibrated, CommandedShape, ExperimentReport, ModelReport, PreviousClaims, RunCost, read_previous,
+    report_markdown, write_previous, write_report,
 };
 use aquamilr_io::sweep_files::{DEFINITION, clear, fingerprint, is_stale, load_plan, read_journal};
 use aquamilr_sweep::calibration::{CalibrationDefinition, Target};
@@ -104,13 +104,14 @@ fn with_overlay(plan: &Plan, overlay: &[(String, Value)], file: &Path) -> anyhow
 }
 
 /// The experiments whose claims the calibration file fits (its paper targets not held out).
-fn fitted_experiments(calibration: &Path) -> Vec<String> {
-    let Ok(definition) = aquamilr_io::read_json(calibration)
-        .map_err(|e| e.to_string())
-        .and_then(|document| CalibrationDefinition::from_value(document).map_err(|e| e.to_string()))
-    else {
-        return Vec::new();
-    };
+fn fitted_experiments(calibration: &Path) -> anyhow::Result<Vec<String>> {
+    if !calibration.is_file() {
+        return Ok(Vec::new());
+    }
+    // A calibration file that is there but cannot be read must not flag every claim held out.
+    let document = aquamilr_io::read_json(calibration)?;
+    let definition = CalibrationDefinition::from_value(document)
+        .map_err(|e| anyhow::anyhow!("{}: {e}", calibration.display()))?;
     let mut fitted: Vec<String> = definition
         .targets
         .iter()
@@ -125,7 +126,7 @@ fn fitted_experiments(calibration: &Path) -> Vec<String> {
         .collect();
     fitted.sort_by_key(|e| EXPERIMENTS.iter().position(|x| x == e));
     fitted.dedup();
-    fitted
+    Ok(fitted)
 }
 
 /// Runs (what is stale of) one model's experiments into `dir`, adding to `cost` and `ran`.
@@ -189,6 +190,7 @@ fn run_model(
             figures: figures(&folder, report_dir)?,
             body: sweep_body(&folder, plan)?,
             mean_speed_m_s: finished.summaries.iter().map(|s| s.speed_m_s.0).collect(),
+            shape: CommandedShape::of(&plan.configurations[0].scenario),
         });
     }
     Ok(ModelReport { experiments, previous: read_previous(dir) })
@@ -223,7 +225,7 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<()> {
             } else {
                 String::new()
             },
-            fitted_experiments: fitted_experiments(&args.calibration),
+            fitted_experiments: fitted_experiments(&args.calibration).map_err(UsageError)?,
             folder: "calibrated".into(),
         };
         Some((plans, about))

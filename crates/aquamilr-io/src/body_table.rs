@@ -35,12 +35,19 @@ pub struct BodyRow {
 /// The joint angles and G of a trajectory table (the simulator's `trajectory.csv` or the
 /// robot's; empty cells, an angle the robot could not infer, are left out).
 pub fn table_shape(table: &CsvTable) -> Result<ShapeStats, IoError> {
+    table_shape_until(table, f64::INFINITY)
+}
+
+/// [`table_shape`] over the rows up to `end_t_s` (by the table's `t_s`) only: a robot's log
+/// runs on after the trial it is compared as (the head left the lattice, or jammed).
+pub fn table_shape_until(table: &CsvTable, end_t_s: f64) -> Result<ShapeStats, IoError> {
     let columns = |name: &str| -> Result<Vec<usize>, IoError> {
         (1..=JOINT_COUNT).map(|j| table.column(&format!("{name}_{j}"))).collect()
     };
     let (alpha, suggested, g) = (columns("alpha_deg")?, columns("alpha_suggested_deg")?, columns("g")?);
+    let t = table.column("t_s")?;
     let mut shape = ShapeStats::default();
-    for row in 0..table.len() {
+    for row in (0..table.len()).filter(|&row| table.number(row, t) <= end_t_s + 1e-9) {
         let values = |cols: &[usize]| cols.iter().map(|&c| table.number(row, c)).collect::<Vec<f64>>();
         shape.add(&values(&alpha), &values(&suggested), &values(&g));
     }

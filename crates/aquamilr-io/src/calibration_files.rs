@@ -14,7 +14,7 @@ use aquamilr_sweep::calibration::{
 use serde_json::Value;
 
 use crate::CsvTable;
-use crate::body_table::table_shape;
+use crate::body_table::{table_shape, table_shape_until};
 use crate::calibration_report::report_markdown;
 use crate::error::IoError;
 use crate::figures::{Rasterizer, objective_figure};
@@ -138,7 +138,9 @@ fn read_hardware_trial(folder: &Path) -> Result<RobotTrial, IoError> {
     // host) is simulated for as long as it ran: a timeout then means the same for the robot and
     // the simulator. An overload is an outcome, a motor failure: those trials run the protocol.
     let ran_s = match run["outcome"]["kind"].as_str() {
-        Some("stopped") => run["ticks_run"].as_f64().map(|ticks| ticks / scenario.control.rate_hz),
+        Some("stopped" | "log_failed") => {
+            run["ticks_run"].as_f64().map(|ticks| ticks / scenario.control.rate_hz)
+        }
         Some("faulted") if !overload => run["outcome"]["t_s"].as_f64(),
         _ => run["duration_s"].as_f64(),
     };
@@ -156,6 +158,9 @@ fn read_hardware_trial(folder: &Path) -> Result<RobotTrial, IoError> {
     let track = read_head_track(&track_path)?;
     let (outcome, distance_m, duration_s) =
         tracked_outcome(&track, &scenario, overload).map_err(|message| invalid(&track_path, message))?;
+    // The joint angles and G of the trial only: the track and the log share the run's clock.
+    let end_t_s = track[0].t_s + duration_s;
+    let shape = table_shape_until(&CsvTable::read(&folder.join("trajectory.csv"))?, end_t_s)?;
     Ok(RobotTrial {
         label: label(folder),
         scenario: document,
@@ -163,7 +168,7 @@ fn read_hardware_trial(folder: &Path) -> Result<RobotTrial, IoError> {
         distance_m,
         duration_s,
         mean_speed_m_s: if duration_s > 0.0 { distance_m / duration_s } else { 0.0 },
-        shape: trajectory_shape(&folder.join("trajectory.csv"))?,
+        shape,
     })
 }
 
@@ -342,6 +347,26 @@ mod tests {
             ),
         )
         .unwrap();
+    }
+
+    #[test]
+    fn a_hardware_trial_counts_the_joints_up_to_its_tracked_end() {
+        // The head leaves the region at 4 s; the log runs to 20 s (a tick every 0.05 s).
+        let dir = tempfile::tempdir().unwrap();
+        let folder = dir.path().join("run");
+        hardware_run(&folder, serde_json::json!({"kind": "completed"}), 20.0, 400);
+        let track: String =
+            (0..=20).map(|k| format!("{},{},1.0\n", k as f64, 1.0 + 0.3 * k as f64)).collect();
+        std::fs::write(folder.join(HEAD_TRACKING), format!("t_s,head_x_m,head_y_m\n{track}")).unwrap();
+        let joints = |name: &str| (1..=5).map(|j| format!("{name}_{j}")).collect::<Vec<_>>().join(",");
+        let rows: String =
+            (0..=400).map(|k| format!("{},{}\n", k as f64 * 0.05, ["10"; 15].join(","))).collect();
+        let header =
+            format!("t_s,{},{},{}\n", joints("alpha_deg"), joints("alpha_suggested_deg"), joints("g"));
+        std::fs::write(folder.join("trajectory.csv"), header + &rows).unwrap();
+        let trial = &read_robot_trials(dir.path()).unwrap()[0];
+        assert_eq!((trial.outcome, trial.duration_s), (Outcome::Traversed, 4.0));
+        assert_eq!(trial.shape.angle_samples, 81 * 5, "ticks 0 to 4 s, five joints each");
     }
 
     fn max_time_s(trial: &RobotTrial) -> f64 {

@@ -119,6 +119,17 @@ pub fn report_markdown(calibration: &Calibration, run: &CalibrationRun) -> Strin
         run.fit.len(),
         run.stopped
     );
+    let rejected: Vec<&EvaluationRecord> = run.fit.iter().filter(|r| r.rejected.is_some()).collect();
+    if let Some(first) = rejected.first() {
+        let _ = writeln!(
+            out,
+            "**Refused candidates:** {} of {} evaluations were points whose parameters together make a scenario the simulator refuses; they count as infinitely bad and ran no trial. The first, evaluation {}: {}\n",
+            rejected.len(),
+            run.fit.len(),
+            first.evaluation,
+            first.rejected.as_deref().unwrap_or_default()
+        );
+    }
     let records = run.fit.iter().chain(&run.held_out);
     let (wall, trials, simulated) =
         records.fold((0.0, 0, 0.0), |(w, n, s), r| (w + r.wall_time_s, n + r.trials, s + r.simulated_s));

@@ -34,6 +34,35 @@ pub struct ExperimentReport {
     pub body: Vec<BodyRow>,
     /// Mean speed over all trials of each configuration, m/s, in order.
     pub mean_speed_m_s: Vec<f64>,
+    /// The commanded shape of its first configuration (the speed bound is computed from the
+    /// omega sweep's, which varies omega only).
+    pub shape: CommandedShape,
+}
+
+/// The body's commanded shape: what the no-slip speed bound is computed from.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CommandedShape {
+    /// Segment length, m (the mean, if they differ).
+    pub segment_length_m: f64,
+    /// Joints.
+    pub joints: usize,
+    /// Spatial frequency xi, waves per body.
+    pub xi: f64,
+    /// Amplitude A, deg.
+    pub amplitude_deg: f64,
+}
+
+impl CommandedShape {
+    /// The shape `scenario` commands.
+    pub fn of(scenario: &aquamilr_sim::Scenario) -> Self {
+        let segments = &scenario.body.segment_length_m;
+        Self {
+            segment_length_m: segments.iter().sum::<f64>() / segments.len() as f64,
+            joints: segments.len() - 1,
+            xi: scenario.gait.spatial_freq,
+            amplitude_deg: scenario.gait.amplitude_deg,
+        }
+    }
 }
 
 /// One model's reproduction: its experiments and the claims its previous version gave.
@@ -130,7 +159,12 @@ fn fit_flag(calibrated: Option<&Calibrated>, experiment: &str) -> &'static str {
 /// The speed section: the kinematic bound from the commanded shape and, for each model, what
 /// the omega sweep's bodies did.
 fn speed_section(out: &mut String, models: &[(&str, &ModelReport)]) {
-    let (segment_m, joints, xi, amplitude_deg) = (0.11, 5, 0.6, 55.0f64);
+    let Some(omega_sweep) =
+        models.first().and_then(|(_, m)| m.experiments.iter().find(|e| e.name == "omega_sweep"))
+    else {
+        return;
+    };
+    let CommandedShape { segment_length_m: segment_m, joints, xi, amplitude_deg } = omega_sweep.shape;
     let wavelength = arc_wavelength_m(segment_m, xi, joints);
     let heading_deg = heading_amplitude_rad(amplitude_deg.to_radians(), xi, joints).to_degrees();
     let bound = no_slip_advance_m(segment_m, amplitude_deg.to_radians(), xi, joints);
@@ -140,17 +174,21 @@ fn speed_section(out: &mut String, models: &[(&str, &ModelReport)]) {
     let _ = writeln!(out, "## Speed: what the commanded shape allows\n");
     let _ = writeln!(
         out,
-        "The paper's 0.062 m/s at 0.075 Hz is **{:.3} m per gait cycle**, {:.0} % of the body's arc wavelength N x segment length / xi = 5 x 0.11 / 0.6 = {wavelength:.3} m. \
-         A body that holds the commanded shape (A = 55 deg: the segments' headings swing +-{heading_deg:.1} deg about the direction of travel, the discrete sum of eq. 1) \
+        "The paper's 0.062 m/s at 0.075 Hz is **{:.3} m per gait cycle**, {:.0} % of the body's arc wavelength N x segment length / xi = {joints} x {} / {} = {wavelength:.3} m. \
+         A body that holds the commanded shape (A = {} deg: the segments' headings swing +-{heading_deg:.1} deg about the direction of travel, the discrete sum of eq. 1) \
          slides along its own curve and advances **at most lambda J0({heading_deg:.1} deg) = {bound:.3} m per cycle** without slip (`aquamilr_sweep::kinematics`, computed from the commanded shape). \
-         To advance {:.3} m per cycle without slip, the headings could swing only +-{:.1} deg: the joints would have had to bend **{:.1} deg ({:.0} % of the commanded 55 deg) and the body not slip at all**; \
+         To advance {:.3} m per cycle without slip, the headings could swing only +-{:.1} deg: the joints would have had to bend **{:.1} deg ({:.0} % of the commanded {} deg) and the body not slip at all**; \
          more than {wavelength:.3} m a cycle no shape gives without slipping forward. A gait running faster than nominal would also do it, but the lab code's loop can only run slower than nominal (a late tick delays the clock).\n",
         paper_cycle,
         100.0 * paper_cycle / wavelength,
+        number_text(segment_m),
+        number_text(xi),
+        number_text(amplitude_deg),
         paper_cycle,
         needed_heading.unwrap_or(f64::NAN),
         needed.unwrap_or(f64::NAN),
-        100.0 * needed.unwrap_or(f64::NAN) / amplitude_deg
+        100.0 * needed.unwrap_or(f64::NAN) / amplitude_deg,
+        number_text(amplitude_deg)
     );
     let _ = writeln!(
         out,
@@ -413,4 +451,37 @@ fn body_table(out: &mut String, experiment: &ExperimentReport, other: Option<&Ex
 /// Writes `REPORT.md` into `dir`.
 pub fn write_report(dir: &Path, markdown: &str) -> Result<(), crate::IoError> {
     crate::write_atomically(&dir.join("REPORT.md"), markdown.as_bytes())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn omega_sweep(amplitude_deg: f64) -> ModelReport {
+        let shape = CommandedShape { segment_length_m: 0.11, joints: 5, xi: 0.6, amplitude_deg };
+        let experiment = ExperimentReport {
+            name: "omega_sweep".into(),
+            description: String::new(),
+            trials: 0,
+            configurations: 0,
+            labels: Vec::new(),
+            checks: Vec::new(),
+            figures: Vec::new(),
+            body: Vec::new(),
+            mean_speed_m_s: Vec::new(),
+            shape,
+        };
+        ModelReport { experiments: vec![experiment], previous: None }
+    }
+
+    #[test]
+    fn the_speed_bound_comes_from_the_omega_sweeps_commanded_shape() {
+        let mut commanded = String::new();
+        speed_section(&mut commanded, &[("default", &omega_sweep(55.0))]);
+        assert!(commanded.contains("A = 55 deg") && commanded.contains("= 0.567 m per cycle"), "{commanded}");
+        assert!(commanded.contains("5 x 0.11 / 0.6 = 0.917 m"), "{commanded}");
+        let mut smaller = String::new();
+        speed_section(&mut smaller, &[("default", &omega_sweep(40.0))]);
+        assert!(smaller.contains("A = 40 deg") && !smaller.contains("0.567"), "{smaller}");
+    }
 }

@@ -180,8 +180,19 @@ impl CalibrationDefinition {
 }
 
 /// The scenario keys that are never free, by prefix, and why.
-const NEVER_FREE: [(&str, &str); 13] = [
+const NEVER_FREE: [(&str, &str); 18] = [
     ("compliance", "G and the controller are what the experiments vary, never fitted"),
+    (
+        "cable.lc_mm",
+        "the cable geometry is the lab code's, and with l0 it sets how far a G lets the joint go",
+    ),
+    (
+        "cable.lj_mm",
+        "the cable geometry is the lab code's, and with l0 it sets how far a G lets the joint go",
+    ),
+    ("servo.pulley_radius_mm", "the pulley is the lab code's, and it turns goal ticks into cable length"),
+    ("body.joint_range_deg", "the joints' range is the lab code's, and it bounds the commanded A"),
+    ("body.segment_length_m", "the body's length is the paper's"),
     ("gait", "A, xi and omega are what the experiments vary, never fitted"),
     ("trial", "the trial protocol is the paper's, not a physical unknown"),
     ("control", "the control loop is the lab code's, not a physical unknown"),
@@ -756,12 +767,13 @@ mod tests {
                 "never be free",
             ),
             (
-                json!({"body.segment_length_m": [0, 1]}),
+                json!({"body.segment_mass_kg": [0, 1]}),
                 one.clone(),
                 json!([]),
-                "free.body.segment_length_m",
+                "free.body.segment_mass_kg",
                 "not a number",
             ),
+            (json!({"cable.lc_mm": [21, 23]}), one.clone(), json!([]), "free.cable.lc_mm", "never be free"),
             (
                 json!({"lattice.friction": [0.1, 0.6]}),
                 one.clone(),

@@ -64,6 +64,12 @@ pub struct EvaluationRecord {
     pub simulated_s: f64,
     /// Wall time of the evaluation, s.
     pub wall_time_s: f64,
+    /// Why the candidate was not simulated: its parameters together make a scenario or a model
+    /// that is refused (say, a back-drive torque above the stall torque, both free, or a
+    /// window that is not a whole number of steps). Its objective is then infinite for the
+    /// optimizer, which goes on; no trial ran.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rejected: Option<String>,
 }
 
 impl EvaluationRecord {
@@ -107,7 +113,29 @@ pub fn evaluate(
                 error,
             })
         })
-        .collect::<Result<Vec<_>, _>>()?;
+        .collect::<Result<Vec<_>, _>>();
+    // Each end of each range was checked at load; a point inside, or two free keys together,
+    // can still be refused. That candidate is scored infinite, not a reason to stop: a rerun
+    // would stop at the same point, and the folder could never finish.
+    let models = match models {
+        Ok(models) => models,
+        Err(refused) => {
+            return Ok(EvaluationRecord {
+                evaluation,
+                stage,
+                parameters: parameters.clone(),
+                objective: None,
+                terms: terms
+                    .iter()
+                    .map(|&term| RecordedTerm { term, simulated: None, normalized_miss: None })
+                    .collect(),
+                trials: 0,
+                simulated_s: 0.0,
+                wall_time_s: started.elapsed().as_secs_f64(),
+                rejected: Some(refused.to_string()),
+            });
+        }
+    };
     let trials = calibration.definition.trials;
     let pairs: Vec<(usize, usize)> =
         (0..needed.len()).flat_map(|m| (0..trials).map(move |t| (m, t))).collect();
@@ -157,5 +185,6 @@ pub fn evaluate(
         trials: results.len(),
         simulated_s: results.iter().map(|r| r.duration_s).sum(),
         wall_time_s: started.elapsed().as_secs_f64(),
+        rejected: None,
     })
 }

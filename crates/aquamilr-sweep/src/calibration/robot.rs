@@ -44,7 +44,8 @@ pub struct TrackedHead {
 /// jammed when it moved less than `trial.jam_distance_m` over the last
 /// `trial.jam_window_periods` gait periods; otherwise a motor failure if the run stopped on a
 /// servo's overload (`overload`), else a timeout. Returns the outcome and the start-to-end
-/// distance (m) and duration (s) up to the end.
+/// distance (m) and duration (s) up to the end, which is at most `trial.max_time_s` after the
+/// track's first sample.
 pub fn tracked_outcome(
     track: &[TrackedHead],
     scenario: &Scenario,
@@ -56,6 +57,9 @@ pub fn tracked_outcome(
     if track.windows(2).any(|w| w[1].t_s.partial_cmp(&w[0].t_s) != Some(std::cmp::Ordering::Greater)) {
         return Err("the head track's t_s must increase from row to row".into());
     }
+    // A video that runs on past the protocol's time limit: the trial ended there.
+    let within = track.iter().take_while(|s| s.t_s - first.t_s <= scenario.trial.max_time_s + 1e-9).count();
+    let track = &track[..within.max(2)];
     let [width, height] = scenario.lattice.region_m;
     let window_s = scenario.trial.jam_window_periods / scenario.gait.temporal_freq_hz;
     let end = |sample: &TrackedHead, outcome| {
@@ -293,5 +297,17 @@ mod tests {
         assert_eq!(tracked_outcome(&track(&moving), &scenario(), false).unwrap().0, Outcome::Timeout);
         assert!(tracked_outcome(&track(&[(0.0, 1.0, 1.0)]), &scenario(), false).is_err());
         assert!(tracked_outcome(&track(&[(1.0, 1.0, 1.0), (1.0, 1.0, 1.0)]), &scenario(), false).is_err());
+    }
+
+    #[test]
+    fn a_video_past_the_time_limit_ends_at_the_limit() {
+        // Moving until 240 s (the protocol's limit), then still for the rest of the video: a
+        // timeout at 240 s, not a jam called from the frames after it.
+        let mut points: Vec<(f64, f64, f64)> =
+            (0..=24).map(|k| (10.0 * k as f64, 0.5 + 0.05 * k as f64, 1.0)).collect();
+        points.extend((25..=40).map(|k| (10.0 * k as f64, 1.7, 1.0)));
+        let (outcome, distance, duration) = tracked_outcome(&track(&points), &scenario(), false).unwrap();
+        assert_eq!((outcome, duration), (Outcome::Timeout, 240.0));
+        assert!((distance - 1.2).abs() < 1e-9, "{distance}");
     }
 }
