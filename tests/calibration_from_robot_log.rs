@@ -5,7 +5,7 @@
 
 mod hardware_support;
 
-use hardware_support::{VirtualBusProcess, aquamilr, robot_file, scenario};
+use hardware_support::{VirtualBusProcess, aquamilr, robot_file, run_regular_lattice_into, scenario};
 
 #[test]
 fn a_hardware_run_log_with_a_head_track_is_a_calibration_target() {
@@ -14,20 +14,7 @@ fn a_hardware_run_log_with_a_head_track_is_a_calibration_target() {
     robot_file(root, "robot.json", "\"operating_mode\": 4");
     let regular = scenario("regular_lattice.json");
     let bus = VirtualBusProcess::start(&["--sim", &regular, "--robot", "robot.json", "--link", "bus"], root);
-    let args = [
-        "hardware",
-        "run",
-        &regular,
-        "--robot",
-        "robot.json",
-        "--port",
-        "bus",
-        "--duration",
-        "3",
-        "--log",
-        "robot/run-1",
-    ];
-    let (code, _, stderr) = aquamilr(&args, root);
+    let (code, _, stderr) = run_regular_lattice_into(root, "3", "robot/run-1");
     assert_eq!(code, 0, "{stderr}");
     bus.terminate();
     let run: serde_json::Value =

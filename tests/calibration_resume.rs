@@ -7,11 +7,10 @@
 //! history.csv as a run never interrupted. A folder of another calibration is refused.
 
 mod calibration_support;
+mod resume_support;
 
-use std::process::{Command, Stdio};
-use std::time::{Duration, Instant};
-
-use calibration_support::{aquamilr, journal_lines, lattice_calibration};
+use calibration_support::{aquamilr, lattice_calibration};
+use resume_support::kill_once_journalled;
 
 fn outputs(dir: &std::path::Path) -> (String, String) {
     let read = |name: &str| std::fs::read_to_string(dir.join(name)).unwrap_or_else(|e| panic!("{name}: {e}"));
@@ -41,21 +40,9 @@ fn a_killed_calibration_resumes_to_the_same_best_json() {
         aquamilr(&["calibrate", "calibration.json", "--budget", budget, "--out", "whole"], dir.path());
     assert!(whole.status.success(), "{}", String::from_utf8_lossy(&whole.stderr));
 
-    let mut child = Command::new(env!("CARGO_BIN_EXE_aquamilr"))
-        .args(["calibrate", "calibration.json", "--budget", budget, "--jobs", "1", "--out", "killed"])
-        .current_dir(dir.path())
-        .stdout(Stdio::null())
-        .stderr(Stdio::null())
-        .spawn()
-        .unwrap();
     let journal = dir.path().join("killed/journal.jsonl");
-    let deadline = Instant::now() + Duration::from_secs(60);
-    while journal_lines(&journal) < 4 && Instant::now() < deadline {
-        std::thread::sleep(Duration::from_millis(5));
-    }
-    child.kill().unwrap(); // SIGKILL
-    child.wait().unwrap();
-    let done_before = journal_lines(&journal);
+    let args = ["calibrate", "calibration.json", "--budget", budget, "--jobs", "1", "--out", "killed"];
+    let done_before = kill_once_journalled(&args, dir.path(), &journal, 4);
     assert!((4..14).contains(&done_before), "killed after {done_before} of 14 evaluations");
     assert!(!dir.path().join("killed/best.json").exists(), "outputs are written only at the end");
 

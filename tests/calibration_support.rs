@@ -73,8 +73,3 @@ pub fn lattice_calibration(dir: &Path) {
         }),
     );
 }
-
-/// The journal's complete lines.
-pub fn journal_lines(path: &Path) -> usize {
-    std::fs::read_to_string(path).map(|text| text.lines().count()).unwrap_or(0)
-}

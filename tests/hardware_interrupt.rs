@@ -6,11 +6,10 @@
 
 mod hardware_support;
 
-use std::process::{Command, Stdio};
-use std::time::{Duration, Instant};
+use std::process::Command;
 
 use aquamilr_servo_bus::{PtyOptions, PtyServer, ServeClock, VirtualBus};
-use hardware_support::{csv_rows, robot_file, scenario};
+use hardware_support::{csv_rows, robot_file, spawn_regular_lattice, wait_until_live};
 
 #[test]
 fn ctrl_c_stops_the_run_with_torque_confirmed_off() {
@@ -19,29 +18,10 @@ fn ctrl_c_stops_the_run_with_torque_confirmed_off() {
     let device = server.device_path().unwrap().to_str().unwrap().to_owned();
     let dir = tempfile::tempdir().unwrap();
     robot_file(dir.path(), "robot.json", "\"operating_mode\": 4");
-    let regular = scenario("regular_lattice.json");
-    let child = Command::new(env!("CARGO_BIN_EXE_aquamilr"))
-        .args(["hardware", "run", &regular, "--robot", "robot.json", "--port", &device])
-        .args(["--duration", "60", "--log", "log"])
-        .current_dir(dir.path())
-        .stdin(Stdio::null())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-
-    // Wait (bounded) until the run is live: torque on and a few ticks logged.
+    let child = spawn_regular_lattice(dir.path(), &device);
+    // Live: torque on and a few ticks logged.
+    wait_until_live(&server, dir.path(), 5);
     let log = dir.path().join("log/trajectory.csv");
-    let started = Instant::now();
-    loop {
-        let rows = std::fs::read_to_string(&log).map(|text| text.lines().count()).unwrap_or(0);
-        let powered = server.snapshot().iter().all(|servo| servo.torque_enabled);
-        if rows > 5 && powered {
-            break;
-        }
-        assert!(started.elapsed() < Duration::from_secs(30), "the run never went live");
-        std::thread::sleep(Duration::from_millis(20));
-    }
     let pid = child.id().to_string();
     assert!(Command::new("kill").args(["-INT", &pid]).status().unwrap().success());
     let output = child.wait_with_output().unwrap();

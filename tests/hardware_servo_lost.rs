@@ -5,11 +5,8 @@
 
 mod hardware_support;
 
-use std::process::{Command, Stdio};
-use std::time::{Duration, Instant};
-
 use aquamilr_servo_bus::{PtyOptions, PtyServer, ServeClock, VirtualBus};
-use hardware_support::{csv_rows, scenario};
+use hardware_support::{csv_rows, spawn_regular_lattice, wait_until_live};
 
 #[test]
 fn a_servo_lost_mid_run_is_named_with_its_time_before_the_torque_state() {
@@ -20,27 +17,9 @@ fn a_servo_lost_mid_run_is_named_with_its_time_before_the_torque_state() {
     // Ten missed reads in a row (half a second) fault the run: a late reply on a loaded machine
     // does not, a servo that is gone does.
     std::fs::write(dir.path().join("robot.json"), r#"{"read_retries": 2, "max_missed_reads": 10}"#).unwrap();
-    let regular = scenario("regular_lattice.json");
-    let child = Command::new(env!("CARGO_BIN_EXE_aquamilr"))
-        .args(["hardware", "run", &regular, "--robot", "robot.json", "--port", &device])
-        .args(["--duration", "60", "--log", "log"])
-        .current_dir(dir.path())
-        .stdin(Stdio::null())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-
+    let child = spawn_regular_lattice(dir.path(), &device);
+    wait_until_live(&server, dir.path(), 20);
     let log = dir.path().join("log/trajectory.csv");
-    let started = Instant::now();
-    loop {
-        let rows = std::fs::read_to_string(&log).map(|text| text.lines().count()).unwrap_or(0);
-        if rows > 20 && server.snapshot().iter().all(|servo| servo.torque_enabled) {
-            break;
-        }
-        assert!(started.elapsed() < Duration::from_secs(30), "the run never went live");
-        std::thread::sleep(Duration::from_millis(20));
-    }
     server.with_bus(|bus| bus.faults_mut(5).unwrap().missing = true);
     let output = child.wait_with_output().unwrap();
     let stderr = String::from_utf8_lossy(&output.stderr);

@@ -5,6 +5,9 @@
 use std::io::{BufRead, BufReader};
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
+use std::time::{Duration, Instant};
+
+use aquamilr_servo_bus::PtyServer;
 
 /// Runs `aquamilr` with `args` in `dir`, standard input closed; returns (exit code, stdout, stderr).
 pub fn aquamilr(args: &[&str], dir: &Path) -> (i32, String, String) {
@@ -40,6 +43,11 @@ pub fn robot_file(dir: &Path, name: &str, extra: &str) -> PathBuf {
 /// The rehearsal's run in `dir`: `hardware run` of the regular lattice for `duration_s` on the
 /// bus linked at `bus`, with the robot file `robot.json` and the log folder `log`.
 pub fn run_regular_lattice(dir: &Path, duration_s: &str) -> (i32, String, String) {
+    run_regular_lattice_into(dir, duration_s, "log")
+}
+
+/// [`run_regular_lattice`] into the log folder `log`.
+pub fn run_regular_lattice_into(dir: &Path, duration_s: &str, log: &str) -> (i32, String, String) {
     let regular = scenario("regular_lattice.json");
     let args = [
         "hardware",
@@ -52,9 +60,39 @@ pub fn run_regular_lattice(dir: &Path, duration_s: &str) -> (i32, String, String
         "--duration",
         duration_s,
         "--log",
-        "log",
+        log,
     ];
     aquamilr(&args, dir)
+}
+
+/// `hardware run` of the regular lattice for 60 s on `device`, in `dir` with the robot file
+/// `robot.json` and the log folder `log`, in the background (standard output and error piped).
+pub fn spawn_regular_lattice(dir: &Path, device: &str) -> Child {
+    let regular = scenario("regular_lattice.json");
+    Command::new(env!("CARGO_BIN_EXE_aquamilr"))
+        .args(["hardware", "run", &regular, "--robot", "robot.json", "--port", device])
+        .args(["--duration", "60", "--log", "log"])
+        .current_dir(dir)
+        .stdin(Stdio::null())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap()
+}
+
+/// Waits (at most 30 s) until the run logging to `dir/log` is live: more than `rows` lines in
+/// its trajectory.csv and torque on at every servo of `server`.
+pub fn wait_until_live(server: &PtyServer, dir: &Path, rows: usize) {
+    let log = dir.join("log/trajectory.csv");
+    let started = Instant::now();
+    loop {
+        let logged = std::fs::read_to_string(&log).map(|text| text.lines().count()).unwrap_or(0);
+        if logged > rows && server.snapshot().iter().all(|servo| servo.torque_enabled) {
+            return;
+        }
+        assert!(started.elapsed() < Duration::from_secs(30), "the run never went live");
+        std::thread::sleep(Duration::from_millis(20));
+    }
 }
 
 /// `aquamilr hardware virtual ARGS --link LINK` running in the background.

@@ -7,31 +7,26 @@
 
 mod sweep_support;
 
+use std::path::Path;
+use std::process::Output;
+
 use sweep_support::aquamilr;
+
+/// `aquamilr reproduce` of the shipped sweeps, one trial per configuration, into `dir/paper`,
+/// with the calibrated model `dir/calibrated.json` from the calibration file `calibration`.
+fn reproduce(dir: &Path, calibration: &str) -> Output {
+    let sweeps = format!("{}/../../scenarios/sweeps", env!("CARGO_MANIFEST_DIR"));
+    let args = ["reproduce", "--trials", "1", "--jobs", "2", "--sweeps", &sweeps, "--out", "paper"];
+    aquamilr(&[&args[..], &["--calibrated", "calibrated.json", "--calibration", calibration]].concat(), dir)
+}
 
 #[test]
 fn both_models_are_reported_and_a_new_overlay_reruns_only_the_calibrated_model() {
     let dir = tempfile::tempdir().unwrap();
     let root = format!("{}/../..", env!("CARGO_MANIFEST_DIR"));
-    let (sweeps, calibration) =
-        (format!("{root}/scenarios/sweeps"), format!("{root}/scenarios/calibration/paper.json"));
+    let calibration = format!("{root}/scenarios/calibration/paper.json");
     std::fs::write(dir.path().join("calibrated.json"), r#"{"lattice": {"friction": 0.2}}"#).unwrap();
-    let args = [
-        "reproduce",
-        "--trials",
-        "1",
-        "--jobs",
-        "2",
-        "--sweeps",
-        sweeps.as_str(),
-        "--out",
-        "paper",
-        "--calibrated",
-        "calibrated.json",
-        "--calibration",
-        calibration.as_str(),
-    ];
-    let first = aquamilr(&args, dir.path());
+    let first = reproduce(dir.path(), &calibration);
     assert!(first.status.success(), "{}", String::from_utf8_lossy(&first.stderr));
     assert!(
         String::from_utf8_lossy(&first.stdout).contains("58 trials run"),
@@ -55,7 +50,7 @@ fn both_models_are_reported_and_a_new_overlay_reruns_only_the_calibrated_model()
     assert!(definition.contains("\"lattice.friction\": 0.2"), "{definition}");
 
     std::fs::write(dir.path().join("calibrated.json"), r#"{"lattice": {"friction": 0.25}}"#).unwrap();
-    let second = aquamilr(&args, dir.path());
+    let second = reproduce(dir.path(), &calibration);
     assert!(second.status.success(), "{}", String::from_utf8_lossy(&second.stderr));
     assert!(
         String::from_utf8_lossy(&second.stdout).contains("29 trials run"),
@@ -70,23 +65,9 @@ fn both_models_are_reported_and_a_new_overlay_reruns_only_the_calibrated_model()
 #[test]
 fn a_broken_calibration_file_is_refused_before_any_trial() {
     let dir = tempfile::tempdir().unwrap();
-    let sweeps = format!("{}/../../scenarios/sweeps", env!("CARGO_MANIFEST_DIR"));
     std::fs::write(dir.path().join("calibrated.json"), r#"{"lattice": {"friction": 0.2}}"#).unwrap();
     std::fs::write(dir.path().join("calibration.json"), r#"{"name": "paper", "free": {}"#).unwrap();
-    let args = [
-        "reproduce",
-        "--trials",
-        "1",
-        "--sweeps",
-        sweeps.as_str(),
-        "--out",
-        "paper",
-        "--calibrated",
-        "calibrated.json",
-        "--calibration",
-        "calibration.json",
-    ];
-    let output = aquamilr(&args, dir.path());
+    let output = reproduce(dir.path(), "calibration.json");
     assert_eq!(output.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&output.stderr).contains("calibration.json"));
     assert!(!dir.path().join("paper").exists(), "no trial ran");

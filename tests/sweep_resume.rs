@@ -4,16 +4,11 @@
 //! folder holding another sweep's results, or the results of another model (its definition
 //! carries another model fingerprint), is refused, never mixed.
 
+mod resume_support;
 mod sweep_support;
 
-use std::process::{Command, Stdio};
-use std::time::{Duration, Instant};
-
-use sweep_support::{aquamilr, binary, outputs, small_sweep};
-
-fn journal_lines(path: &std::path::Path) -> usize {
-    std::fs::read_to_string(path).map(|text| text.lines().count()).unwrap_or(0)
-}
+use resume_support::{journal_lines, kill_once_journalled};
+use sweep_support::{aquamilr, outputs, small_sweep};
 
 #[test]
 fn a_killed_sweep_resumes_to_the_same_files() {
@@ -21,21 +16,9 @@ fn a_killed_sweep_resumes_to_the_same_files() {
     let reference = aquamilr(&["sweep", "sweep.json", "--jobs", "2", "--out", "whole"], dir.path());
     assert!(reference.status.success());
 
-    let mut child = Command::new(binary())
-        .args(["sweep", "sweep.json", "--jobs", "1", "--out", "killed"])
-        .current_dir(dir.path())
-        .stdout(Stdio::null())
-        .stderr(Stdio::null())
-        .spawn()
-        .unwrap();
     let journal = dir.path().join("killed/journal.jsonl");
-    let deadline = Instant::now() + Duration::from_secs(60);
-    while journal_lines(&journal) < 5 && Instant::now() < deadline {
-        std::thread::sleep(Duration::from_millis(5));
-    }
-    child.kill().unwrap(); // SIGKILL
-    child.wait().unwrap();
-    let done_before = journal_lines(&journal);
+    let args = ["sweep", "sweep.json", "--jobs", "1", "--out", "killed"];
+    let done_before = kill_once_journalled(&args, dir.path(), &journal, 5);
     assert!((5..24).contains(&done_before), "killed after {done_before} of 24 trials");
     assert!(!dir.path().join("killed/trials.csv").exists(), "outputs are written only when complete");
 

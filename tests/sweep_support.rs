@@ -1,8 +1,8 @@
-//! Shared set-up for the sweep tests: a small sweep in a temporary folder and the binary.
+//! Shared set-up for the sweep tests: a small sweep in a temporary folder and the binary's runs.
 
 #![allow(dead_code)]
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Command, Output};
 
 /// A temporary folder with `sweep.json` (grid over G, `trials` trials of at most `max_time_s`)
@@ -42,9 +42,4 @@ pub fn outputs(dir: &Path) -> Vec<(String, String)> {
             )
         })
         .collect()
-}
-
-/// The binary's path.
-pub fn binary() -> PathBuf {
-    PathBuf::from(env!("CARGO_BIN_EXE_aquamilr"))
 }

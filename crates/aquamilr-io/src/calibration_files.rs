@@ -322,8 +322,24 @@ pub fn write_outputs(
 mod tests {
     use super::*;
 
+    /// The head's track: `(t_s, head_x_m)` at y = 1 m.
+    fn write_track(dir: &Path, samples: impl Iterator<Item = (f64, f64)>) {
+        let rows: String = samples.map(|(t, x)| format!("{t},{x},1.0\n")).collect();
+        std::fs::write(dir.join(HEAD_TRACKING), format!("t_s,head_x_m,head_y_m\n{rows}")).unwrap();
+    }
+
+    /// A robot log of `ticks` ticks 0.05 s apart, every joint at 10 deg, G = 10.
+    fn write_log(dir: &Path, ticks: usize) {
+        let joints = |name: &str| (1..=5).map(|j| format!("{name}_{j}")).collect::<Vec<_>>().join(",");
+        let header =
+            format!("t_s,{},{},{}\n", joints("alpha_deg"), joints("alpha_suggested_deg"), joints("g"));
+        let rows: String =
+            (0..ticks).map(|k| format!("{},{}\n", k as f64 * 0.05, ["10"; 15].join(","))).collect();
+        std::fs::write(dir.join("trajectory.csv"), header + &rows).unwrap();
+    }
+
     /// A hardware-run folder: `run.json` with `outcome` and the planned `duration_s`, a head
-    /// track that stays in the region and moves, and a one-row trajectory.
+    /// track that stays in the region and moves for 8 s, and a one-tick log.
     fn hardware_run(dir: &Path, outcome: Value, duration_s: f64, ticks_run: u64) {
         let scenario = Scenario::from_value(serde_json::json!({})).expect("the defaults are valid");
         let run = serde_json::json!({
@@ -332,38 +348,18 @@ mod tests {
         });
         std::fs::create_dir_all(dir).unwrap();
         std::fs::write(dir.join("run.json"), run.to_string()).unwrap();
-        let track: String =
-            (0..=80).map(|k| format!("{},{},1.0\n", k as f64 * 0.1, 0.6 + 0.002 * k as f64)).collect();
-        std::fs::write(dir.join(HEAD_TRACKING), format!("t_s,head_x_m,head_y_m\n{track}")).unwrap();
-        let joints = |name: &str| (1..=5).map(|j| format!("{name}_{j}")).collect::<Vec<_>>().join(",");
-        std::fs::write(
-            dir.join("trajectory.csv"),
-            format!(
-                "t_s,{},{},{}\n0,{}\n",
-                joints("alpha_deg"),
-                joints("alpha_suggested_deg"),
-                joints("g"),
-                ["10"; 15].join(",")
-            ),
-        )
-        .unwrap();
+        write_track(dir, (0..=80).map(|k| (k as f64 * 0.1, 0.6 + 0.002 * k as f64)));
+        write_log(dir, 1);
     }
 
     #[test]
     fn a_hardware_trial_counts_the_joints_up_to_its_tracked_end() {
-        // The head leaves the region at 4 s; the log runs to 20 s (a tick every 0.05 s).
+        // The head leaves the region at 4 s; the log runs to 20 s.
         let dir = tempfile::tempdir().unwrap();
         let folder = dir.path().join("run");
         hardware_run(&folder, serde_json::json!({"kind": "completed"}), 20.0, 400);
-        let track: String =
-            (0..=20).map(|k| format!("{},{},1.0\n", k as f64, 1.0 + 0.3 * k as f64)).collect();
-        std::fs::write(folder.join(HEAD_TRACKING), format!("t_s,head_x_m,head_y_m\n{track}")).unwrap();
-        let joints = |name: &str| (1..=5).map(|j| format!("{name}_{j}")).collect::<Vec<_>>().join(",");
-        let rows: String =
-            (0..=400).map(|k| format!("{},{}\n", k as f64 * 0.05, ["10"; 15].join(","))).collect();
-        let header =
-            format!("t_s,{},{},{}\n", joints("alpha_deg"), joints("alpha_suggested_deg"), joints("g"));
-        std::fs::write(folder.join("trajectory.csv"), header + &rows).unwrap();
+        write_track(&folder, (0..=20).map(|k| (k as f64, 1.0 + 0.3 * k as f64)));
+        write_log(&folder, 401);
         let trial = &read_robot_trials(dir.path()).unwrap()[0];
         assert_eq!((trial.outcome, trial.duration_s), (Outcome::Traversed, 4.0));
         assert_eq!(trial.shape.angle_samples, 81 * 5, "ticks 0 to 4 s, five joints each");
