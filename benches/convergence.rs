@@ -38,14 +38,15 @@ fn main() {
     let jobs = argument(&args, "--jobs").unwrap_or(0);
     let only: Option<String> = args.iter().position(|a| a == "--only").and_then(|k| args.get(k + 1)).cloned();
     // --set KEY=VALUE (repeatable): overrides applied to every case's scenario.
-    let sets: Vec<(String, serde_json::Value)> = args
+    let sets: Vec<(aquamilr_keys::Key, serde_json::Value)> = args
         .iter()
         .enumerate()
         .filter(|(_, a)| *a == "--set")
         .filter_map(|(k, _)| args.get(k + 1))
         .map(|kv| {
             let (key, value) = kv.split_once('=').expect("--set KEY=VALUE");
-            (key.to_string(), serde_json::from_str(value).unwrap_or(serde_json::Value::String(value.into())))
+            let key = aquamilr_keys::Key::parse(key).expect("--set KEY=VALUE with a dotted KEY");
+            (key, serde_json::from_str(value).unwrap_or(serde_json::Value::String(value.into())))
         })
         .collect();
     let sweeps = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/sweeps");
@@ -62,7 +63,8 @@ fn main() {
         }
         let plan = aquamilr_io::sweep_files::load_plan(&sweeps.join(file), Some(trials), None)
             .expect("the sweep file loads");
-        let position = |key: &str| plan.varied_keys.iter().position(|k| k == key).expect("a swept key");
+        let position =
+            |key: &str| plan.varied_keys.iter().position(|k| k.to_string() == key).expect("a swept key");
         let configuration = plan
             .configurations
             .iter()
@@ -70,9 +72,9 @@ fn main() {
                 pick.iter().all(|(key, wanted)| (value_of(&c.values[position(key)]) - wanted).abs() < 1e-9)
             })
             .expect("the configuration is in the sweep");
-        let mut document = serde_json::to_value(&configuration.scenario).expect("a scenario serializes");
+        let mut document = configuration.scenario.to_value();
         for (key, value) in &sets {
-            aquamilr_sim::scenario::set_key(&mut document, key, value.clone()).expect("a scenario key");
+            key.set(&mut document, value.clone()).expect("a scenario key");
         }
         let scenario = aquamilr_sim::Scenario::from_value(document).expect("a valid override");
         let seeds: Vec<u64> =

@@ -12,20 +12,20 @@ use aquamilr_sim::{Model, Scenario, TickRecord, place, run_trial};
 fn random_lattice() -> Model {
     let path = format!("{}/../../scenarios/random_lattice.json", env!("CARGO_MANIFEST_DIR"));
     let value: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
-    Model::new(&Scenario::from_value(value).unwrap()).unwrap()
+    Model::new(&Scenario::from_value(value).unwrap())
 }
 
 #[test]
 fn no_cable_pushes_in_any_step_of_a_random_lattice_trial() {
     let model = random_lattice();
     let start = place(&model, 3).unwrap();
-    let mut controller = Controller::new(model.controller.clone()).unwrap();
+    let mut controller = Controller::new(model.controller.clone());
     let first = controller.clone().tick(0.0, &Default::default()).goals_m;
     let mut robot = SimRobot::new(&model, &start, &first);
     let (mut steps, mut pulled_left, mut pulled_right) = (0usize, 0usize, 0usize);
     for tick in 0..600u32 {
         let reading = robot.read().unwrap();
-        let decision = controller.tick(f64::from(tick) * model.tick_s(), &reading);
+        let decision = controller.tick(f64::from(tick) * model.tick_s, &reading);
         robot.command(&decision.goals_m).unwrap();
         for _ in 0..model.steps_per_tick {
             robot.world.step(&model);

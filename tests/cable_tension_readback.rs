@@ -125,7 +125,7 @@ fn a_servo_stalled_against_the_posts_shuts_down_as_motor_failure() {
         found = true;
         // Over the last second every tick shows some servo at stall torque.
         let last_second = &ticks[ticks.len() - 20..];
-        let stall_nm = model.scenario.servo.stall_torque_nm;
+        let stall_nm = model.servo.stall_torque_nm;
         for tick in last_second {
             let largest = tick.shaft_torque_nm.iter().flat_map(|p| [p.left, p.right]).fold(0.0, f64::max);
             assert!(

@@ -8,7 +8,9 @@
 
 mod support;
 
-use aquamilr_control::{CablePair, Controller, ControllerConfig, JOINT_COUNT, RobotReading};
+use aquamilr_control::{
+    CablePair, Compliance, Controller, ControllerSettings, JOINT_COUNT, JointG, RobotReading,
+};
 use aquamilr_sim::body::{Pose2, segment_poses};
 use aquamilr_sim::{Model, Scenario, World};
 
@@ -30,12 +32,18 @@ fn sweep(velocity_y: f64) -> (f64, f64, f64) {
         "fluid": {"drag_normal": 0.0, "drag_axial": 0.0},
     }))
     .unwrap();
-    let model = Model::new(&scenario).unwrap();
+    let model = Model::new(&scenario);
     // The controller's own goals for G = 0.5 with joint 3's suggested angle held at ALPHA.
-    let config = ControllerConfig { g: [0.5; JOINT_COUNT], ..ControllerConfig::default() };
+    let config = ControllerSettings {
+        compliance: Compliance { g: JointG::Uniform(0.5), ..Compliance::default() },
+        ..ControllerSettings::default()
+    }
+    .compile()
+    .unwrap();
+    assert_eq!(config.g, [0.5; JOINT_COUNT]);
     let amplitude = config.gait.amplitude_rad;
     let goals = std::array::from_fn(|j| config.policy.cable_lengths_m(amplitude, 0.5, alpha[j]));
-    let _ = Controller::new(config).unwrap().tick(0.0, &RobotReading::default());
+    let _ = Controller::new(config).tick(0.0, &RobotReading::default());
     let mut world = World::new(&model, &poses, &alpha, &goals);
     world.set_body_velocity([0.0, velocity_y]);
     let (mut largest, mut smallest, mut tension) = (ALPHA, ALPHA, 0.0f64);
@@ -67,7 +75,7 @@ fn pushed_towards_a_larger_bend_the_joint_yields() {
 #[test]
 fn pushed_towards_straight_the_taut_cable_holds_and_carries_the_load() {
     let [_, held] = both_sweeps();
-    let model = Model::new(&Scenario::default()).unwrap();
+    let model = Model::new(&Scenario::default().validate().unwrap());
     // The taut cable gives only as much as its servo's position loop and its stretch allow under
     // the load: e_sat T / T_s + T / k of cable, over the cable's lever arm.
     let lever = model.geometry.lever_arm_m(aquamilr_control::Side::Right, ALPHA);

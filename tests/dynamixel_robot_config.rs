@@ -16,7 +16,32 @@ fn key_of(error: &RobotConfigError) -> &str {
         RobotConfigError::Parse { key, .. } | RobotConfigError::OutOfRange { key, .. } => key,
         RobotConfigError::Disagrees { key, .. } => key,
         RobotConfigError::DuplicateId { second, .. } => second,
+        RobotConfigError::LoadSignal { .. } => "compliance.load_signal",
     }
+}
+
+#[test]
+fn the_robot_refuses_a_controller_that_reads_a_register_it_does_not_report_as_the_load() {
+    // The servos' Present Load is what the backend reads as each servo's load: a scenario whose
+    // controller reads Present PWM would run another controller on the robot than in
+    // simulation, so the robot file and that scenario do not describe one robot.
+    let robot = RobotConfig::default();
+    let settings = |signal| aquamilr_control::ControllerSettings {
+        compliance: aquamilr_control::Compliance { load_signal: signal, ..Default::default() },
+        ..Default::default()
+    };
+    let reads_load = settings(aquamilr_control::LoadSignal::PresentLoad).compile().unwrap();
+    assert!(robot.check_scenario(4.76, &reads_load).is_ok());
+    let reads_pwm = settings(aquamilr_control::LoadSignal::PresentPwm).compile().unwrap();
+    let error = robot.check_scenario(4.76, &reads_pwm).unwrap_err();
+    assert_eq!(key_of(&error), "compliance.load_signal");
+    assert!(
+        error.to_string().contains("compliance.load_signal") && error.to_string().contains("Present Load"),
+        "{error}"
+    );
+    // And the other quantities both give must agree.
+    let error = robot.check_scenario(5.0, &reads_load).unwrap_err();
+    assert!(error.to_string().contains("servo.pulley_radius_mm"), "{error}");
 }
 
 #[test]

@@ -8,7 +8,7 @@ use std::sync::{Arc, Mutex};
 
 use aquamilr_control::Clock;
 use aquamilr_control::dynamixel::{DynamixelBus, DynamixelRobot, RobotConfig, StartMode, bus_from_port};
-use aquamilr_control::{Controller, ControllerConfig, FeedbackParams};
+use aquamilr_control::{Compliance, Controller, ControllerSettings};
 use aquamilr_servo_bus::{
     AxisModel, ControlTable, PtyOptions, PtyServer, ServeClock, VirtualBus, address, serve_stream,
 };
@@ -22,8 +22,11 @@ pub fn serve(bus: VirtualBus) -> (PtyServer, DynamixelBus) {
 
 /// The paper's controller, with or without torque feedback.
 pub fn controller(feedback: bool) -> Controller {
-    let feedback = feedback.then(FeedbackParams::default);
-    Controller::new(ControllerConfig { feedback, ..ControllerConfig::default() }).expect("paper's controller")
+    let settings = ControllerSettings {
+        compliance: Compliance { feedback, ..Compliance::default() },
+        ..ControllerSettings::default()
+    };
+    Controller::new(settings.compile().expect("the paper's controller"))
 }
 
 /// Ten default servos served, the robot started live with `config`.

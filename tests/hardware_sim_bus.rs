@@ -120,7 +120,7 @@ fn model(file: &str, feedback: bool, duration_s: f64) -> Model {
     }
     // The simulator's trial logs its last tick at max_time_s; the robot's loop stops before duration.
     value["trial"]["max_time_s"] = serde_json::json!(duration_s - 0.05);
-    Model::new(&Scenario::from_value(value).unwrap()).unwrap()
+    Model::new(&Scenario::from_value(value).unwrap())
 }
 
 /// The lab's robot in extended position mode (the gait moves a cable ~40 mm, more than a
@@ -160,7 +160,7 @@ fn drive(model: &Model, seed: u64, duration_s: f64) -> Driven {
     let robot = robot();
     let bridge = SimBridge::new(model.clone(), &robot, seed).unwrap();
     let (server, port) = PtyServer::spawn(bridge.virtual_bus().unwrap(), &PtyOptions::default()).unwrap();
-    let mut controller = Controller::new(model.controller.clone()).unwrap();
+    let mut controller = Controller::new(model.controller.clone());
     let robot_on_bus =
         DynamixelRobot::start(bus_from_port(port).unwrap(), &robot, &controller, StartMode::Live).unwrap();
     let servos = *robot_on_bus.servos();
@@ -353,7 +353,7 @@ fn a_simulated_overload_faults_the_robot_and_torque_goes_off() {
     let mut value: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
     value["compliance"]["g"] = serde_json::json!(0.0);
     value["servo"] = serde_json::json!({"overload_time_s": 0.01});
-    let model = Model::new(&Scenario::from_value(value).unwrap()).unwrap();
+    let model = Model::new(&Scenario::from_value(value).unwrap());
     let Driven { report, torque_on, .. } = drive(&model, 3, 20.0);
 
     let RunOutcome::Faulted { cause: FaultCause::HardwareError(fault), .. } = &report.outcome else {

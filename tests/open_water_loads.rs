@@ -17,7 +17,7 @@ fn open_water(overrides: serde_json::Value, seconds: f64) -> Vec<TickRecord> {
         "trial": {"max_time_s": seconds, "jam_distance_m": 0.0, "start_margin_m": 3.5},
     });
     merge(&mut document, overrides);
-    let model = Model::new(&Scenario::from_value(document).unwrap()).unwrap();
+    let model = Model::new(&Scenario::from_value(document).unwrap());
     let mut ticks = Vec::new();
     run_trial(&model, 1, &mut ticks).unwrap();
     ticks

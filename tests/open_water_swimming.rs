@@ -22,7 +22,7 @@ fn swim(overrides: serde_json::Value, seconds: f64) -> (Model, Vec<TickRecord>) 
         "trial": {"max_time_s": seconds, "jam_distance_m": 0.0, "start_margin_m": 3.5},
     });
     merge(&mut scenario, overrides);
-    let model = Model::new(&Scenario::from_value(scenario).unwrap()).unwrap();
+    let model = Model::new(&Scenario::from_value(scenario).unwrap());
     let mut ticks = Vec::new();
     run_trial(&model, 3, &mut ticks).unwrap();
     (model, ticks)
@@ -85,13 +85,13 @@ fn in_vacuum_the_centre_of_mass_stays_put() {
 
 #[test]
 fn the_body_starts_where_it_was_placed() {
-    let model = Model::new(&Scenario::default()).unwrap();
+    let model = Model::new(&Scenario::default().validate().unwrap());
     for seed in [1, 2, 3] {
         let start = place(&model, seed).unwrap();
         let mut ticks = Vec::new();
-        let mut limited = model.scenario.clone();
+        let mut limited = Scenario::default();
         limited.trial.max_time_s = 0.1;
-        run_trial(&Model::new(&limited).unwrap(), seed, &mut ticks).unwrap();
+        run_trial(&Model::new(&limited.validate().unwrap()), seed, &mut ticks).unwrap();
         for (planned, at) in start.poses.iter().zip(&ticks[0].body().segments) {
             let turn = (planned.heading_rad - at.heading_rad).sin().abs();
             assert!(planned.distance_m(at) < 1e-12 && turn < 1e-12, "seed {seed}: {planned:?} vs {at:?}");

@@ -8,7 +8,7 @@ use aquamilr_sim::{Model, Scenario, World};
 
 /// A model of the default scenario with `overrides` (a JSON object merged over it).
 pub fn model(overrides: serde_json::Value) -> Model {
-    Model::new(&Scenario::from_value(overrides).expect("valid test scenario")).expect("model builds")
+    Model::new(&Scenario::from_value(overrides).expect("valid test scenario"))
 }
 
 /// Goals that leave every cable slack: as long as eq. 2 allows.

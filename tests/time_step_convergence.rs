@@ -15,7 +15,7 @@ use aquamilr_sim::record::Discard;
 use aquamilr_sim::{Model, Scenario, run_trial};
 use aquamilr_sweep::convergence::Comparison;
 
-fn scenario(file: &str, overrides: serde_json::Value) -> Scenario {
+fn scenario(file: &str, overrides: serde_json::Value) -> aquamilr_sim::ValidScenario {
     let path = format!("{}/../../scenarios/{file}", env!("CARGO_MANIFEST_DIR"));
     let mut value: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
     for (section, entries) in overrides.as_object().unwrap() {
@@ -35,7 +35,7 @@ fn open_water_swimming_converges() {
     let distance = |dt_s: f64| {
         let mut document = document.clone();
         document["sim"] = serde_json::json!({"dt_s": dt_s});
-        let model = Model::new(&Scenario::from_value(document).unwrap()).unwrap();
+        let model = Model::new(&Scenario::from_value(document).unwrap());
         run_trial(&model, 1, &mut Discard).unwrap().distance_m
     };
     let (coarse, fine) = (distance(0.005), distance(0.00125));

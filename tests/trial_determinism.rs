@@ -15,7 +15,7 @@ fn model() -> Model {
     let mut scenario = Scenario::default();
     scenario.trial.max_time_s = 20.0;
     scenario.lattice.perturbation_m = 0.05;
-    Model::new(&scenario).unwrap()
+    Model::new(&scenario.validate().unwrap())
 }
 
 #[test]

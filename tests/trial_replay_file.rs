@@ -57,7 +57,7 @@ fn the_page_holds_every_segment_pose_contact_and_hold_of_the_record() {
     let data = embedded_data(&std::fs::read_to_string(trial.join("trial.html")).unwrap());
     let report: Value =
         serde_json::from_str(&std::fs::read_to_string(trial.join("trial.json")).unwrap()).unwrap();
-    let model = Model::new(&Scenario::from_value(report["scenario"].clone()).unwrap()).unwrap();
+    let model = Model::new(&Scenario::from_value(report["scenario"].clone()).unwrap());
 
     let scene = &data["scene"];
     for k in 0..6 {

@@ -11,7 +11,6 @@ mod hardware_support;
 use std::path::Path;
 
 use aquamilr_control::dynamixel::RobotConfig;
-use aquamilr_sim::Model;
 use aquamilr_validate::{CheckKind, Options, Validation, Verdict};
 use hardware_support::{aquamilr, scenario};
 
@@ -131,9 +130,9 @@ fn the_json_form_round_trips_into_the_typed_result() {
     let text = std::fs::read_to_string(&random).unwrap();
     let mut document: serde_json::Value = serde_json::from_str(&text).unwrap();
     document["compliance"]["feedback"] = true.into();
-    let model = Model::new(&aquamilr_sim::Scenario::from_value(document).unwrap()).unwrap();
+    let scenario = aquamilr_sim::Scenario::from_value(document).unwrap();
     let options = Options { trials: 2, seed: 1, jobs: 1, ..Options::default() };
-    let direct = aquamilr_validate::validate(&model, &RobotConfig::default(), &options).unwrap();
+    let direct = aquamilr_validate::validate(&scenario, &RobotConfig::default(), &options).unwrap();
     let without_times = |mut validation: Validation| {
         validation.checks.retain(|check| check.kind != CheckKind::ComputeTime);
         validation.deciding.retain(|name| name != "controller compute time");

@@ -1,20 +1,19 @@
-//! Shared by the `validate_*` tests: a shipped scenario with `--set` overrides, as a model.
+//! Shared by the `validate_*` tests: a shipped scenario with `--set` overrides, checked.
 #![allow(dead_code)]
 
 use std::path::PathBuf;
 
 use aquamilr_io::{Override, load_scenario};
-use aquamilr_sim::Model;
+use aquamilr_sim::ValidScenario;
 
 /// A shipped scenario file.
 pub fn scenario_path(name: &str) -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenarios").join(name)
 }
 
-/// The model of the shipped scenario `name` with `sets` (`key=value`) applied, as
-/// `aquamilr validate NAME --set ...` builds it.
-pub fn model(name: &str, sets: &[&str]) -> Model {
+/// The shipped scenario `name` with `sets` (`key=value`) applied, as `aquamilr validate NAME
+/// --set ...` loads it.
+pub fn model(name: &str, sets: &[&str]) -> ValidScenario {
     let overrides: Vec<Override> = sets.iter().map(|text| Override::parse(text).unwrap()).collect();
-    let loaded = load_scenario(&scenario_path(name), &overrides).unwrap();
-    Model::new(&loaded.scenario).unwrap()
+    load_scenario(&scenario_path(name), &overrides).unwrap().scenario
 }

@@ -68,8 +68,11 @@ fn a_feedback_controller_clearly_worse_than_its_baseline_fails() {
 
 #[test]
 fn a_controller_pinned_at_its_ceiling_fails() {
-    let sets = ["compliance.feedback=true", "compliance.load_signal=\"present_pwm\""];
-    let validation = run("random_lattice.json", &sets, &options(4));
+    // Thresholds below Present Load's 0.1 % step: any load at all is above all three, so G sits
+    // at 1.6 whenever a cable pulls. (A controller reading Present PWM did this before the robot
+    // refused it: the servos report Present Load.)
+    let sets = ["compliance.feedback=true", "compliance.thresholds=[0.0001, 0.0002, 0.0003]"];
+    let validation = run("regular_lattice.json", &sets, &options(4));
     let saturation = check(&validation, CheckKind::Saturation);
     assert_eq!(saturation.verdict, Verdict::Fail, "{saturation:?}");
     assert!(saturation.value > 0.5, "{saturation:?}");
@@ -77,7 +80,7 @@ fn a_controller_pinned_at_its_ceiling_fails() {
     assert_eq!(validation.deciding, ["G at its ceiling"], "{validation:#?}");
 
     // The limit is a parameter: raised above the share, the same controller passes it.
-    let lenient = run("random_lattice.json", &sets, &Options { saturation_limit: 0.95, ..options(4) });
+    let lenient = run("regular_lattice.json", &sets, &Options { saturation_limit: 0.95, ..options(4) });
     assert_eq!(check(&lenient, CheckKind::Saturation).verdict, Verdict::Pass);
     assert_eq!(check(&lenient, CheckKind::Saturation).value, saturation.value);
 }

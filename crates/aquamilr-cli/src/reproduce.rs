@@ -17,6 +17,7 @@ use aquamilr_io::paper_report::{
     report_markdown, write_previous, write_report,
 };
 use aquamilr_io::sweep_files::{DEFINITION, clear, fingerprint, is_stale, load_plan, read_journal};
+use aquamilr_keys::Key;
 use aquamilr_sweep::calibration::{CalibrationDefinition, Target};
 use aquamilr_sweep::claims::{self, ClaimCheck, Finished};
 use aquamilr_sweep::{Plan, describe};
@@ -75,24 +76,8 @@ fn figures(dir: &Path, base: &Path) -> anyhow::Result<Vec<String>> {
         .collect())
 }
 
-/// The leaves of a partial scenario document as dotted keys (name and description left out).
-fn dotted_leaves(value: &Value, prefix: &str, leaves: &mut Vec<(String, Value)>) {
-    match value {
-        Value::Object(object) => {
-            for (key, child) in object {
-                if prefix.is_empty() && (key == "name" || key == "description") {
-                    continue;
-                }
-                let path = if prefix.is_empty() { key.clone() } else { format!("{prefix}.{key}") };
-                dotted_leaves(child, &path, leaves);
-            }
-        }
-        other => leaves.push((prefix.to_string(), other.clone())),
-    }
-}
-
 /// `plan` with the calibrated overlay set on top of its own settings.
-fn with_overlay(plan: &Plan, overlay: &[(String, Value)], file: &Path) -> anyhow::Result<Plan> {
+fn with_overlay(plan: &Plan, overlay: &[(Key, Value)], file: &Path) -> anyhow::Result<Plan> {
     let mut definition = plan.definition.clone();
     for (key, value) in overlay {
         if definition.grid.contains_key(key) {
@@ -210,8 +195,10 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<()> {
         .map_err(|e| UsageError(e.into()))?;
     let calibrated = if args.calibrated.is_file() {
         let document = aquamilr_io::read_json(&args.calibrated).map_err(|e| UsageError(e.into()))?;
-        let mut overlay = Vec::new();
-        dotted_leaves(&document, "", &mut overlay);
+        let overlay: Vec<(Key, Value)> = Key::leaves(&document)
+            .into_iter()
+            .filter(|(key, _)| !matches!(key.section(), Some("name" | "description")))
+            .collect();
         let plans = plans
             .iter()
             .map(|plan| with_overlay(plan, &overlay, &args.calibrated))

@@ -42,14 +42,14 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
         .collect::<Result<Vec<_>, _>>()
         .map_err(|e| usage(e.into()))?;
     let loaded = load_scenario(&args.scenario, &overrides).map_err(|e| usage(e.into()))?;
-    let model = Model::new(&loaded.scenario).map_err(|e| usage(e.into()))?;
+    let model = Model::new(&loaded.scenario);
     let mut ticks: Vec<TickRecord> = Vec::new();
     let result = run_trial(&model, args.seed, &mut ticks).map_err(|e| usage(e.into()))?;
 
     let out = args.out.unwrap_or_else(|| {
         PathBuf::from("results/runs").join(format!("{}-seed{}", loaded.scenario.name, args.seed))
     });
-    let report = TrialReport::new(&model.scenario, &result);
+    let report = TrialReport::new(&loaded.scenario, &result);
     let trajectory_csv = trajectory::to_csv(&ticks);
     // The replay reads the CSV just written, exactly as `aquamilr view` reads it from disk.
     let table = CsvTable::from_bytes(&out.join("trajectory.csv"), &trajectory_csv)?;
@@ -58,7 +58,7 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
         .with_context(|| format!("drawing {}", out.join(TRIAL_PAGE).display()))?;
     let files = TrialFiles {
         report_json: report.to_json(),
-        picture_svg: trial_svg(&model, &ticks, &result, &out.join("trial.svg"))?,
+        picture_svg: trial_svg(&model, &loaded.scenario.name, &ticks, &result, &out.join("trial.svg"))?,
         replay_html: replay_html(&replay),
         trajectory_csv,
     };
@@ -66,7 +66,7 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
     if args.json {
         print!("{}", files.report_json);
     } else {
-        println!("{} -> {}", summary_line(&model.scenario, &result), out.display());
+        println!("{} -> {}", summary_line(&loaded.scenario, &result), out.display());
     }
     Ok(())
 }

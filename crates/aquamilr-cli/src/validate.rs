@@ -9,7 +9,6 @@ use std::path::PathBuf;
 
 use aquamilr_control::dynamixel::RobotConfig;
 use aquamilr_io::{Override, load_scenario};
-use aquamilr_sim::Model;
 use aquamilr_validate::{Baseline, Options, Validation, Verdict, validate};
 use clap::{Args, ValueEnum};
 
@@ -89,7 +88,6 @@ pub fn run(args: ValidateArgs) -> anyhow::Result<()> {
         .collect::<Result<Vec<_>, _>>()
         .map_err(|error| usage(format!("{error:#}")))?;
     let loaded = load_scenario(&args.scenario, &overrides).map_err(|error| usage(format!("{error:#}")))?;
-    let model = Model::new(&loaded.scenario).map_err(|error| usage(format!("{error:#}")))?;
     let (robot, robot_name) = robot(&args)?;
     let options = Options {
         trials: args.trials,
@@ -101,7 +99,8 @@ pub fn run(args: ValidateArgs) -> anyhow::Result<()> {
         },
         saturation_limit: args.saturation_limit,
     };
-    let validation = validate(&model, &robot, &options).map_err(|error| usage(format!("{error:#}")))?;
+    let validation =
+        validate(&loaded.scenario, &robot, &options).map_err(|error| usage(format!("{error:#}")))?;
     if args.json {
         println!("{}", serde_json::to_string_pretty(&validation)?);
     } else {

@@ -1,7 +1,26 @@
 //! The robot as the controller sees it: ten cable servos it commands and reads back.
 
+use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
+
 use crate::cable::CablePair;
 use crate::gait::JOINT_COUNT;
+
+/// Which servo register the feedback controller reads as a servo's load: what
+/// [`ServoReading::load_fraction`] holds (`compliance.load_signal`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum LoadSignal {
+    /// Present Load (register 126), as the lab's script reads it: the firmware's estimate of
+    /// the torque on the output, here the shaft torque (cable tension times pulley radius) over
+    /// the register's averaging window, as a fraction of stall torque, in 0.1 % steps.
+    #[serde(alias = "tension")]
+    PresentLoad,
+    /// Present PWM (register 124): the drive output, high under torque and also whenever the
+    /// servo drives hard to keep up with a fast goal, loaded or not.
+    #[serde(alias = "drive_effort")]
+    PresentPwm,
+}
 
 /// What one cable servo reports each tick.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]

@@ -240,7 +240,7 @@ mod tests {
     }
 
     fn controller() -> Controller {
-        Controller::new(ControllerConfig::default()).unwrap()
+        Controller::new(ControllerConfig::default())
     }
 
     const TEN_HZ_FOR_HALF_A_SECOND: Schedule = Schedule { rate_hz: 10.0, duration_s: 0.5 };

@@ -1,15 +1,17 @@
 //! The whole controller: gait, compliance policy and (optionally) torque feedback, one tick at
 //! a time, with the goal clamp the robot applies.
 
-use crate::actuator::{CableGoals, RobotReading};
-use crate::cable::{CablePair, Side};
-use crate::error::{ControlError, check};
+use crate::actuator::{CableGoals, LoadSignal, RobotReading};
+use crate::cable::CablePair;
 use crate::feedback::{FeedbackParams, TorqueFeedback};
 use crate::gait::{JOINT_COUNT, Serpenoid};
 use crate::policy::CompliancePolicy;
 
-/// Everything that defines a controller.
+/// Everything that defines a controller, compiled from its settings by
+/// [`ControllerSettings::compile`](crate::ControllerSettings::compile), which checked it: the controller trusts it. Read its fields
+/// freely; build one only through the settings.
 #[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
 pub struct ControllerConfig {
     /// The gait template.
     pub gait: Serpenoid,
@@ -19,22 +21,16 @@ pub struct ControllerConfig {
     pub g: [f64; JOINT_COUNT],
     /// Torque feedback (eq. 4); `None` keeps G fixed.
     pub feedback: Option<FeedbackParams>,
-    /// Mechanical range of every joint, `|alpha| <=` this, rad. Goals are clamped to the cable
-    /// lengths at the ends of this range, as on the robot, so slack is never paid out beyond
-    /// what the joint can use.
+    /// Mechanical range of every joint, `|alpha| <=` this, rad.
     pub joint_range_rad: f64,
-}
-
-impl Default for ControllerConfig {
-    fn default() -> Self {
-        Self {
-            gait: Serpenoid::default(),
-            policy: CompliancePolicy::default(),
-            g: [1.0; JOINT_COUNT],
-            feedback: None,
-            joint_range_rad: 80f64.to_radians(),
-        }
-    }
+    /// `(shortest, longest)` goal length of each cable, m: the cable lengths at the ends of the
+    /// joint's range. Goals are clamped to them, as on the robot, so slack is never paid out
+    /// beyond what the joint can use.
+    pub goal_range_m: CablePair<(f64, f64)>,
+    /// The control rate, Hz.
+    pub rate_hz: f64,
+    /// The register the feedback controller reads as a servo's load.
+    pub load_signal: LoadSignal,
 }
 
 /// What the controller decided in one tick.
@@ -58,57 +54,13 @@ pub struct Tick {
 pub struct Controller {
     config: ControllerConfig,
     feedback: Option<TorqueFeedback>,
-    /// `(shortest, longest)` goal length of each cable, m.
-    goal_range_m: CablePair<(f64, f64)>,
 }
 
 impl Controller {
-    /// Builds a controller, refusing parameters its math does not support.
-    pub fn new(config: ControllerConfig) -> Result<Self, ControlError> {
-        let geometry = config.policy.geometry;
-        check("lc_m", geometry.lc_m, geometry.lc_m > 0.0, "> 0")?;
-        check("lj_m", geometry.lj_m, geometry.lj_m > 0.0, "> 0")?;
-        let limit = geometry.monotonic_limit_rad();
-        let below_limit = format!("in (0, {limit:.4}) rad, where eq. 2 is monotonic");
-        check(
-            "joint_range_rad",
-            config.joint_range_rad,
-            config.joint_range_rad > 0.0 && config.joint_range_rad < limit,
-            below_limit.clone(),
-        )?;
-        let amplitude = config.gait.amplitude_rad;
-        check(
-            "amplitude_rad",
-            amplitude,
-            amplitude > 0.0 && amplitude <= config.joint_range_rad,
-            format!("in (0, joint_range_rad = {:.4}] rad", config.joint_range_rad),
-        )?;
-        check("spatial_freq", config.gait.spatial_freq, config.gait.spatial_freq > 0.0, "> 0")?;
-        check(
-            "temporal_freq_hz",
-            config.gait.temporal_freq_hz,
-            config.gait.temporal_freq_hz > 0.0,
-            "> 0 Hz",
-        )?;
-        check(
-            "slack_m_per_rad",
-            config.policy.slack_m_per_rad,
-            config.policy.slack_m_per_rad > 0.0,
-            "> 0 m/rad",
-        )?;
-        for g in config.g {
-            check("g", g, g >= 0.0, ">= 0")?;
-        }
-        if let Some(feedback) = &config.feedback {
-            feedback.check()?;
-        }
-        let range = config.joint_range_rad;
-        let goal_range_m = CablePair {
-            left: (geometry.length_m(Side::Left, -range), geometry.length_m(Side::Left, range)),
-            right: (geometry.length_m(Side::Right, range), geometry.length_m(Side::Right, -range)),
-        };
+    /// The controller of a compiled (so checked) configuration, at rest.
+    pub fn new(config: ControllerConfig) -> Self {
         let feedback = config.feedback.clone().map(|params| TorqueFeedback::new(params, config.g));
-        Ok(Self { config, feedback, goal_range_m })
+        Self { config, feedback }
     }
 
     /// The configuration the controller was built from.
@@ -118,7 +70,7 @@ impl Controller {
 
     /// `(shortest, longest)` goal the clamp allows for each cable, m.
     pub fn goal_range_m(&self) -> CablePair<(f64, f64)> {
-        self.goal_range_m
+        self.config.goal_range_m
     }
 
     /// Decides the tick at time `t_s` from the servos' `reading`.
@@ -138,7 +90,7 @@ impl Controller {
         let goals_m = std::array::from_fn(|joint| {
             let lengths = self.config.policy.cable_lengths_m(amplitude, g[joint], alpha_suggested_rad[joint]);
             CablePair::from_fn(|side| {
-                let (shortest, longest) = *self.goal_range_m.get(side);
+                let (shortest, longest) = *self.config.goal_range_m.get(side);
                 lengths.get(side).clamp(shortest, longest)
             })
         });
@@ -150,6 +102,7 @@ impl Controller {
 mod tests {
     use super::*;
     use crate::actuator::ServoReading;
+    use crate::cable::Side;
 
     fn idle() -> RobotReading {
         [CablePair::<ServoReading>::default(); JOINT_COUNT]
@@ -157,8 +110,7 @@ mod tests {
 
     #[test]
     fn fixed_g_goals_follow_the_policy_inside_the_range() {
-        let mut c =
-            Controller::new(ControllerConfig { g: [0.0; JOINT_COUNT], ..Default::default() }).unwrap();
+        let mut c = Controller::new(ControllerConfig { g: [0.0; JOINT_COUNT], ..Default::default() });
         let tick = c.tick(3.0, &idle());
         let geometry = c.config().policy.geometry;
         for joint in 0..JOINT_COUNT {
@@ -171,7 +123,7 @@ mod tests {
     #[test]
     fn goals_are_clamped_to_the_mechanical_range() {
         // At G = 1 the slack branch asks for more cable than an 80 deg bend can use.
-        let mut c = Controller::new(ControllerConfig::default()).unwrap();
+        let mut c = Controller::new(ControllerConfig::default());
         let longest_left = c.goal_range_m().left.1;
         let mut clamped = 0;
         for k in 0..200 {
@@ -190,7 +142,7 @@ mod tests {
     #[test]
     fn feedback_uses_the_larger_load_of_a_joint() {
         let config = ControllerConfig { feedback: Some(FeedbackParams::default()), ..Default::default() };
-        let mut c = Controller::new(config).unwrap();
+        let mut c = Controller::new(config);
         let mut reading = idle();
         reading[3].right.load_fraction = -0.52;
         reading[3].left.load_fraction = 0.1;
@@ -198,20 +150,5 @@ mod tests {
         assert!((tick.g[3] - 1.4).abs() < 1e-12);
         assert_eq!(tick.g[0], 1.0);
         assert_eq!(tick.g_held, [false, false, false, true, false], "the raise starts a hold");
-    }
-
-    #[test]
-    fn refuses_amplitudes_past_the_monotonic_limit() {
-        let mut config = ControllerConfig { joint_range_rad: 85f64.to_radians(), ..Default::default() };
-        assert!(matches!(
-            Controller::new(config.clone()),
-            Err(ControlError::OutOfRange { field, .. }) if field == "joint_range_rad"
-        ));
-        config.joint_range_rad = 80f64.to_radians();
-        config.gait.amplitude_rad = 81f64.to_radians();
-        assert!(matches!(
-            Controller::new(config),
-            Err(ControlError::OutOfRange { field, .. }) if field == "amplitude_rad"
-        ));
     }
 }

@@ -1,9 +1,9 @@
 //! The decentralised torque-feedback G controller (paper, eq. 4), as the robot runs it.
 
-use crate::error::{ControlError, check};
 use crate::gait::JOINT_COUNT;
 
-/// Constants of eq. 4, all evaluated per control tick.
+/// Constants of eq. 4, all evaluated per control tick, as `compliance.*` compiles to them
+/// ([`crate::ControllerSettings::compile`] checks the thresholds).
 #[derive(Clone, Debug, PartialEq)]
 pub struct FeedbackParams {
     /// Load thresholds as fractions of stall torque T, ascending (paper: 0.3, 0.5, 0.7).
@@ -12,26 +12,6 @@ pub struct FeedbackParams {
     pub step: f64,
     /// Ticks a raised G is held before it is re-evaluated (lab code: 10 ticks = 0.5 s at 20 Hz).
     pub hold_ticks: u32,
-}
-
-impl FeedbackParams {
-    /// Refuses what eq. 4 cannot use: 1 to 10 thresholds, ascending, each in (0, 1] of stall
-    /// torque, and a negative step.
-    pub fn check(&self) -> Result<(), ControlError> {
-        let count = self.thresholds.len();
-        check("thresholds", count as f64, (1..=10).contains(&count), "1 to 10 thresholds")?;
-        let mut previous = 0.0;
-        for (k, &threshold) in self.thresholds.iter().enumerate() {
-            check(
-                format!("thresholds[{k}]"),
-                threshold,
-                threshold > previous && threshold <= 1.0,
-                "ascending, each in (0, 1] of stall torque",
-            )?;
-            previous = threshold;
-        }
-        check("step", self.step, self.step >= 0.0, ">= 0")
-    }
 }
 
 impl Default for FeedbackParams {

@@ -13,9 +13,12 @@
 //! left cable the longer one (eq. 2). Angles are radians and lengths metres inside.
 //!
 //! ```
-//! use aquamilr_control::{Controller, ControllerConfig, RobotReading, JOINT_COUNT, Side};
+//! use aquamilr_control::{Controller, ControllerSettings, RobotReading, JOINT_COUNT, Side};
 //!
-//! let mut controller = Controller::new(ControllerConfig::default()).unwrap();
+//! // The paper's settings (what a scenario's gait, compliance, control and cable sections
+//! // hold), checked once and compiled.
+//! let config = ControllerSettings::default().compile().unwrap();
+//! let mut controller = Controller::new(config);
 //! let reading = RobotReading::default();
 //! let tick = controller.tick(2.5, &reading);
 //! // At G = 1 joint 1's right cable is slack except at the end of the stroke.
@@ -39,8 +42,9 @@ pub mod gait;
 pub mod limits;
 pub mod policy;
 pub mod record;
+pub mod settings;
 
-pub use actuator::{CableActuator, CableGoals, RobotReading, ServoReading};
+pub use actuator::{CableActuator, CableGoals, LoadSignal, RobotReading, ServoReading};
 pub use cable::{CableGeometry, CablePair, Side};
 pub use clock::{Clock, ManualClock, RealTimeClock};
 pub use control_loop::{LoopEnd, LoopReport, Observation, Overrun, Plant, Schedule};
@@ -49,5 +53,6 @@ pub use error::ControlError;
 pub use feedback::{FeedbackParams, TorqueFeedback};
 pub use gait::{JOINT_COUNT, SEGMENT_COUNT, Serpenoid};
 pub use limits::GoalLimits;
-pub use policy::{CompliancePolicy, PAPER_SLACK_M_PER_RAD, PolicyForm};
+pub use policy::{CompliancePolicy, PAPER_SLACK_M_PER_RAD, Policy};
 pub use record::{BodyRecord, BusRecord, Discard, Pose2, PostForce, Sink, TickRecord};
+pub use settings::{Cable, Compliance, Control, ControllerSettings, Gait, JOINT_RANGE_DEG, JointG};

@@ -7,9 +7,12 @@ use crate::cable::{CableGeometry, CablePair, Side};
 /// `l0` = 0.73 mm/deg, the paper's relaxed-length rate, in m/rad.
 pub const PAPER_SLACK_M_PER_RAD: f64 = 0.73e-3 * 180.0 / std::f64::consts::PI;
 
-/// Which form of eq. 3 the policy follows.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub enum PolicyForm {
+/// Which form of eq. 3 the controller runs (`compliance.policy`).
+#[derive(
+    Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize, schemars::JsonSchema,
+)]
+#[serde(rename_all = "snake_case")]
+pub enum Policy {
     /// The lab's control script, which produced the robot's results: the loosened cable is
     /// `L(gamma) + l0 |gamma -+ alpha|`, eq. 2 evaluated at gamma itself (even past the joint's
     /// range, where it keeps the cable tighter than the printed form).
@@ -30,8 +33,8 @@ pub enum PolicyForm {
 ///       = L_right(r) + l0 (gamma - alpha) otherwise
 /// ```
 ///
-/// with `r = gamma` as run on the robot ([`PolicyForm::AsRun`]) or `r = min(A, gamma)` as
-/// printed ([`PolicyForm::AsPrinted`]); the two agree for G <= 1. G = 0 pins the joint, G = 0.5
+/// with `r = gamma` as run on the robot ([`Policy::AsRun`]) or `r = min(A, gamma)` as
+/// printed ([`Policy::AsPrinted`]); the two agree for G <= 1. G = 0 pins the joint, G = 0.5
 /// lets it bend only further than suggested, G = 1 lets it deviate both ways, and a large G
 /// (1.75 in the paper) leaves it (nearly) free.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -41,7 +44,7 @@ pub struct CompliancePolicy {
     /// l0: slack paid out per radian of `gamma +- alpha`, m/rad.
     pub slack_m_per_rad: f64,
     /// As run (default) or as printed.
-    pub form: PolicyForm,
+    pub form: Policy,
 }
 
 impl Default for CompliancePolicy {
@@ -49,7 +52,7 @@ impl Default for CompliancePolicy {
         Self {
             geometry: CableGeometry::default(),
             slack_m_per_rad: PAPER_SLACK_M_PER_RAD,
-            form: PolicyForm::AsRun,
+            form: Policy::AsRun,
         }
     }
 }
@@ -62,8 +65,8 @@ impl CompliancePolicy {
         let l0 = self.slack_m_per_rad;
         let gamma = (2.0 * g - 1.0) * amplitude_rad;
         let reach = match self.form {
-            PolicyForm::AsRun => gamma,
-            PolicyForm::AsPrinted => amplitude_rad.min(gamma),
+            Policy::AsRun => gamma,
+            Policy::AsPrinted => amplitude_rad.min(gamma),
         };
         let left = if alpha_rad <= -gamma {
             geometry.length_m(Side::Left, alpha_rad)
@@ -163,7 +166,7 @@ mod tests {
 
     /// How far the pulling cable lets a joint bend at the gait's peak (alpha = A = 55 deg): the
     /// right cable's lower bound, deg; `None` if that cable never engages (passive).
-    fn reach_at_peak_deg(form: PolicyForm, g: f64) -> Option<f64> {
+    fn reach_at_peak_deg(form: Policy, g: f64) -> Option<f64> {
         let p = CompliancePolicy { form, ..policy() };
         let (lower, _) = p.bounds_rad(p.cable_lengths_m(A55, g, A55));
         lower.is_finite().then(|| lower.to_degrees())
@@ -181,7 +184,7 @@ mod tests {
         let printed = [(1.1, Some(39.6)), (1.2, Some(23.0)), (1.4, Some(-18.3)), (1.6, None), (1.75, None)];
         let run = [(1.1, 51.2), (1.2, 47.6), (1.4, 40.8), (1.6, 33.6), (1.75, 27.4)];
         for (g, expected) in printed {
-            let got = reach_at_peak_deg(PolicyForm::AsPrinted, g);
+            let got = reach_at_peak_deg(Policy::AsPrinted, g);
             match (got, expected) {
                 (Some(got), Some(expected)) => assert!((got - expected).abs() < 0.1, "printed G={g}: {got}"),
                 (None, None) => {}
@@ -189,15 +192,14 @@ mod tests {
             }
         }
         for (g, expected) in run {
-            let got = reach_at_peak_deg(PolicyForm::AsRun, g).expect("the as-run cable engages");
+            let got = reach_at_peak_deg(Policy::AsRun, g).expect("the as-run cable engages");
             assert!((got - expected).abs() < 0.1, "as run G={g}: {got}");
         }
         for g in [0.0, 0.25, 0.5, 0.75, 1.0] {
             for alpha in [-A55, -0.3, 0.0, 0.5, A55] {
-                let run =
-                    CompliancePolicy { form: PolicyForm::AsRun, ..policy() }.cable_lengths_m(A55, g, alpha);
-                let printed = CompliancePolicy { form: PolicyForm::AsPrinted, ..policy() }
-                    .cable_lengths_m(A55, g, alpha);
+                let run = CompliancePolicy { form: Policy::AsRun, ..policy() }.cable_lengths_m(A55, g, alpha);
+                let printed =
+                    CompliancePolicy { form: Policy::AsPrinted, ..policy() }.cable_lengths_m(A55, g, alpha);
                 assert_eq!(run, printed, "G = {g}, alpha = {alpha}");
             }
         }
@@ -206,7 +208,7 @@ mod tests {
     #[test]
     fn g_1_75_frees_the_whole_mechanical_range_as_printed() {
         let range = 80f64.to_radians();
-        let p = CompliancePolicy { form: PolicyForm::AsPrinted, ..policy() };
+        let p = CompliancePolicy { form: Policy::AsPrinted, ..policy() };
         let bounds = |g: f64, alpha: f64| p.bounds_rad(p.cable_lengths_m(A55, g, alpha));
         for k in 0..=40 {
             let alpha = -A55 + 2.0 * A55 * k as f64 / 40.0;

@@ -145,8 +145,10 @@ fn read_hardware_trial(folder: &Path) -> Result<RobotTrial, IoError> {
         _ => run["duration_s"].as_f64(),
     };
     if let Some(ran_s) = ran_s.filter(|&s| s > 0.0 && s < scenario.trial.max_time_s) {
-        scenario.trial.max_time_s = ran_s;
-        document = serde_json::to_value(&scenario).expect("a scenario always serializes");
+        let mut shorter = scenario.into_scenario();
+        shorter.trial.max_time_s = ran_s;
+        scenario = shorter.validate().map_err(|reason| IoError::Scenario { path: path.clone(), reason })?;
+        document = scenario.to_value();
     }
     let track_path = folder.join(HEAD_TRACKING);
     if !track_path.is_file() {
@@ -157,7 +159,8 @@ fn read_hardware_trial(folder: &Path) -> Result<RobotTrial, IoError> {
     }
     let track = read_head_track(&track_path)?;
     let (outcome, distance_m, duration_s) =
-        tracked_outcome(&track, &scenario, overload).map_err(|message| invalid(&track_path, message))?;
+        tracked_outcome(&track, &aquamilr_sim::TrialRules::of(&scenario), overload)
+            .map_err(|message| invalid(&track_path, message))?;
     // The joint angles and G of the trial only: the track and the log share the run's clock.
     let end_t_s = track[0].t_s + duration_s;
     let shape = table_shape_until(&CsvTable::read(&folder.join("trajectory.csv"))?, end_t_s)?;
@@ -273,7 +276,7 @@ pub fn history_csv(calibration: &Calibration, run: &CalibrationRun) -> Vec<u8> {
     let fitted: Vec<usize> =
         (0..calibration.terms.len()).filter(|&k| !calibration.terms[k].held_out).collect();
     let mut header = vec!["evaluation".to_string(), "objective".into(), "best_objective".into()];
-    header.extend(calibration.free.iter().map(|p| p.key.clone()));
+    header.extend(calibration.free.iter().map(|p| p.key.to_string()));
     header.extend(fitted.iter().map(|k| format!("term_{k}")));
     let mut writer = csv::Writer::from_writer(Vec::new());
     writer.write_record(&header).expect("memory");

@@ -3,7 +3,8 @@
 
 use std::path::{Path, PathBuf};
 
-use aquamilr_sim::Scenario;
+use aquamilr_keys::Key;
+use aquamilr_sim::{Scenario, ValidScenario};
 use serde_json::Value;
 
 use crate::error::IoError;
@@ -13,8 +14,8 @@ use crate::error::IoError;
 pub struct Override {
     /// The argument as given, for messages.
     pub text: String,
-    /// The dotted path, split (`["gait", "amplitude_deg"]`).
-    pub path: Vec<String>,
+    /// The dotted key.
+    pub key: Key,
     /// The value.
     pub value: Value,
 }
@@ -26,25 +27,18 @@ impl Override {
         let fail = |message: &str| IoError::Set { text: text.to_string(), message: message.to_string() };
         let (key, raw) =
             text.split_once('=').ok_or_else(|| fail("expected KEY=VALUE, e.g. gait.amplitude_deg=40"))?;
-        let path: Vec<String> = key.trim().split('.').map(str::to_string).collect();
-        if path.iter().any(String::is_empty) {
-            return Err(fail("the key has an empty part; use a dotted path such as compliance.g"));
-        }
+        let key = Key::parse(key.trim()).map_err(|error| fail(&error.message))?;
         let value =
             serde_json::from_str(raw.trim()).unwrap_or_else(|_| Value::String(raw.trim().to_string()));
-        Ok(Self { text: text.to_string(), path, value })
+        Ok(Self { text: text.to_string(), key, value })
     }
 
     /// Sets the value in `document`, creating objects along the path. Unknown keys are left to
     /// the scenario's validation, which names them.
     pub fn apply(&self, document: &mut Value) -> Result<(), IoError> {
-        aquamilr_sim::scenario::set_key(document, &self.path.join("."), self.value.clone()).map_err(|error| {
-            let message = match error {
-                aquamilr_sim::SimError::Scenario { message, .. } => message,
-                other => other.to_string(),
-            };
-            IoError::Set { text: self.text.clone(), message }
-        })
+        self.key
+            .set(document, self.value.clone())
+            .map_err(|error| IoError::Set { text: self.text.clone(), message: error.message })
     }
 }
 
@@ -101,7 +95,7 @@ pub fn read_posts(path: &Path) -> Result<Vec<[f64; 2]>, IoError> {
 #[derive(Clone, Debug)]
 pub struct LoadedScenario {
     /// The validated scenario, every default filled in.
-    pub scenario: Scenario,
+    pub scenario: ValidScenario,
     /// The file it came from.
     pub path: PathBuf,
 }

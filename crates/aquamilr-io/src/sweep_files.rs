@@ -341,6 +341,11 @@ pub(crate) fn first_difference(found: &Value, wanted: &Value, at: &str) -> Strin
 }
 
 /// The cells of configuration `index`'s varied keys in trials.csv and summary.csv.
+/// The varied keys as column names.
+fn key_columns(plan: &Plan) -> Vec<String> {
+    plan.varied_keys.iter().map(ToString::to_string).collect()
+}
+
 pub(crate) fn varied_columns(plan: &Plan, index: usize) -> Vec<String> {
     plan.configurations[index].values.iter().map(|v| v.to_string()).collect()
 }
@@ -356,7 +361,7 @@ fn csv_bytes(header: Vec<String>, rows: Vec<Vec<String>>) -> Vec<u8> {
 
 /// trials.csv: varied keys, trial, seed, outcome, distance_m, duration_s, mean_speed_m_s.
 pub fn trials_csv(plan: &Plan, records: &[TrialRecord]) -> Vec<u8> {
-    let mut header = plan.varied_keys.clone();
+    let mut header = key_columns(plan);
     header
         .extend(["trial", "seed", "outcome", "distance_m", "duration_s", "mean_speed_m_s"].map(String::from));
     let rows = records
@@ -401,7 +406,7 @@ pub fn summary_columns() -> Vec<String> {
 /// summary.csv: per configuration, n, a count per outcome, success rate with its Wilson 95 %
 /// interval, median and mean +- sd distance, mean speed +- sd.
 pub fn summary_csv(plan: &Plan, records: &[TrialRecord]) -> Vec<u8> {
-    let mut header = plan.varied_keys.clone();
+    let mut header = key_columns(plan);
     header.extend(summary_columns());
     let rows = record::summaries(plan, records)
         .into_iter()
@@ -430,7 +435,7 @@ pub fn summary_csv(plan: &Plan, records: &[TrialRecord]) -> Vec<u8> {
 
 /// survival.csv: per configuration, the Kaplan-Meier curve against distance.
 pub fn survival_csv(plan: &Plan, records: &[TrialRecord]) -> Vec<u8> {
-    let mut header = plan.varied_keys.clone();
+    let mut header = key_columns(plan);
     header.extend(
         ["distance_m", "at_risk", "events", "censored", "survival", "survival_low_95", "survival_high_95"]
             .map(String::from),

@@ -23,6 +23,7 @@ fn circle(centre: [f64; 2], radius: f64) -> Vec<(f64, f64)> {
 /// Draws the trial as SVG text.
 pub fn trial_svg(
     model: &Model,
+    scenario_name: &str,
     ticks: &[TickRecord],
     result: &TrialResult,
     path_for_errors: &Path,
@@ -31,7 +32,7 @@ pub fn trial_svg(
         path: path_for_errors.to_path_buf(),
         message: e.to_string(),
     };
-    let [width, height] = model.scenario.lattice.region_m;
+    let [width, height] = model.rules.region_m;
     let (mut x0, mut x1, mut y0, mut y1) = (0.0f64, width, 0.0f64, height);
     for tick in ticks {
         for pose in &tick.body().segments {
@@ -54,7 +55,7 @@ pub fn trial_svg(
         root.fill(&WHITE).map_err(|e| draw_error(&e))?;
         let caption = format!(
             "{} - seed {}: {} after {:.2} m in {:.1} s",
-            model.scenario.name,
+            scenario_name,
             result.seed,
             result.outcome.name(),
             result.distance_m,
@@ -81,7 +82,7 @@ pub fn trial_svg(
         let post_style = RGBColor(150, 150, 150).filled();
         chart
             .draw_series(
-                model.posts_m.iter().map(|&c| Polygon::new(circle(c, model.post_radius_m()), post_style)),
+                model.posts_m.iter().map(|&c| Polygon::new(circle(c, model.post_radius_m), post_style)),
             )
             .map_err(|e| draw_error(&e))?;
         let outlines = outline_ticks(ticks, OUTLINES);

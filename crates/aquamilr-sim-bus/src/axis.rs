@@ -89,7 +89,7 @@ mod tests {
             "servo": {"overload_time_s": 0.1}
         }))
         .unwrap();
-        let bridge = SimBridge::new(Model::new(&scenario).unwrap(), &RobotConfig::default(), 1).unwrap();
+        let bridge = SimBridge::new(Model::new(&scenario), &RobotConfig::default(), 1).unwrap();
         let bus = bridge.virtual_bus().unwrap();
         (bridge, bus)
     }

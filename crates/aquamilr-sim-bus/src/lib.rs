@@ -26,7 +26,7 @@
 //! use aquamilr_sim_bus::{SimBridge, advance_settled};
 //!
 //! let scenario = Scenario::from_value(serde_json::json!({"lattice": {"layout": "none"}})).unwrap();
-//! let bridge = SimBridge::new(Model::new(&scenario).unwrap(), &RobotConfig::default(), 1).unwrap();
+//! let bridge = SimBridge::new(Model::new(&scenario), &RobotConfig::default(), 1).unwrap();
 //! let mut bus = bridge.virtual_bus().unwrap();
 //! advance_settled(&mut bus, 0.1);
 //! let snapshot = bridge.snapshot();

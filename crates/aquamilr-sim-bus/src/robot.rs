@@ -9,9 +9,6 @@ use aquamilr_sim::{Model, Pose2, World, servo_reading, start_world};
 use crate::error::BridgeError;
 use crate::pulleys::cable_servos;
 
-/// Slack on the step count, in steps, so that sums of float bus steps trip on time.
-const STEP_EPSILON: f64 = 1e-6;
-
 /// What one axis tells the robot at each bus step.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct AxisCommand {
@@ -90,8 +87,7 @@ impl SharedRobot {
     /// holding its pulley.
     pub fn new(model: Model, robot: &RobotConfig, seed: u64) -> Result<Self, BridgeError> {
         robot.validate()?;
-        let scenario = &model.scenario;
-        robot.check_scenario(scenario.servo.pulley_radius_mm, scenario.control.rate_hz)?;
+        robot.check_scenario(model.servo.pulley_radius_m * 1e3, &model.controller)?;
         let world = start_world(&model, seed)?;
         let servos = cable_servos(robot, &model.geometry);
         let mut shared = Self {
@@ -134,7 +130,7 @@ impl SharedRobot {
         self.axis_time_s[slot] += dt_s.max(0.0);
 
         let reached_s = self.axis_time_s.iter().copied().fold(f64::INFINITY, f64::min);
-        let due = (reached_s / self.model.dt_s() + STEP_EPSILON).floor() as u64;
+        let due = self.model.steps_due(reached_s);
         while self.steps < due {
             let goals: CableGoals = from_slots(&self.goal_m);
             self.world.set_goals(&goals);
@@ -144,8 +140,7 @@ impl SharedRobot {
 
         let (joint, side) = joint_side(slot);
         let reading = servo_reading(&self.model, &self.world, joint, side);
-        let stalled =
-            self.world.registers()[joint].get(side).stall_time_s >= self.model.servo.overload_time_s;
+        let stalled = self.model.rules.overloaded(self.world.registers()[joint].get(side).stall_time_s);
         let overloaded = stalled && !self.overload_reported[slot];
         self.overload_reported[slot] = stalled;
         AxisState { length_m: reading.cable_length_m, load_fraction: reading.load_fraction, overloaded }

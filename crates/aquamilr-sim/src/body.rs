@@ -1,8 +1,6 @@
 //! Body kinematics: where the six segments are for a head pose and joint angles.
 
-use aquamilr_control::JOINT_COUNT;
-
-use crate::scenario::SEGMENT_COUNT;
+use aquamilr_control::{JOINT_COUNT, SEGMENT_COUNT};
 
 pub use aquamilr_control::Pose2;
 

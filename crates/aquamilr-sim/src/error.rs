@@ -47,6 +47,12 @@ pub enum SimError {
     },
 }
 
+impl From<aquamilr_keys::KeyError> for SimError {
+    fn from(error: aquamilr_keys::KeyError) -> Self {
+        SimError::Scenario { key: error.key, message: error.message }
+    }
+}
+
 impl SimError {
     /// A scenario error for `key`.
     pub fn scenario(key: impl Into<String>, message: impl Into<String>) -> Self {

@@ -9,9 +9,7 @@
 
 use serde::Serialize;
 
-use crate::body::Pose2;
-use crate::model::Model;
-use crate::scenario::SEGMENT_COUNT;
+use aquamilr_control::{Pose2, SEGMENT_COUNT};
 
 /// A segment's hull: the points within `radius_m` of the segment's axis from `back_m` to
 /// `front_m` (along its heading, from the segment's centre), m.
@@ -51,7 +49,7 @@ impl SegmentHull {
 }
 
 /// The hull of every segment of pin-to-pin lengths `lengths_m` (head first) and width
-/// `width_m` (what [`Model`] keeps; [`segment_hull`] reads it).
+/// `width_m` (what the model keeps).
 pub fn hulls(lengths_m: &[f64; SEGMENT_COUNT], width_m: f64) -> [SegmentHull; SEGMENT_COUNT] {
     let radius = width_m / 2.0;
     std::array::from_fn(|k| {
@@ -65,20 +63,13 @@ pub fn hulls(lengths_m: &[f64; SEGMENT_COUNT], width_m: f64) -> [SegmentHull; SE
     })
 }
 
-/// The hull of segment `segment` (0 = head).
-pub fn segment_hull(model: &Model, segment: usize) -> SegmentHull {
-    model.hull[segment]
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::Scenario;
 
     #[test]
     fn the_hull_is_continuous_and_as_long_as_the_body() {
-        let model = Model::new(&Scenario::default()).unwrap();
-        let hull: Vec<SegmentHull> = (0..SEGMENT_COUNT).map(|k| segment_hull(&model, k)).collect();
+        let hull = hulls(&[0.11; SEGMENT_COUNT], 0.068);
         assert!((hull[2].radius_m - 0.034).abs() < 1e-12);
         // Outer ends: the head's front cap reaches the body's front, the tail's back cap its end.
         assert!((hull[0].front_m + hull[0].radius_m - 0.055).abs() < 1e-12);

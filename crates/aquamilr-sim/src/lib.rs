@@ -6,8 +6,9 @@
 //! records ([`TickRecord`] to a [`Sink`], [`TrialResult`]). The controller it runs is
 //! `aquamilr-control`'s, through the same actuator trait the robot's servos implement.
 //!
-//! Model, state, step: [`Model`] is built once from a [`Scenario`]; [`World`] holds all that
-//! changes; [`World::step`] advances it. [`run_trial`] runs the protocol.
+//! Model, state, step: a [`Scenario`] is checked once into a [`ValidScenario`]; [`Model`] is
+//! compiled from it; [`World`] holds all that changes; [`World::step`] advances it.
+//! [`run_trial`] runs the protocol, judged by the [`TrialRules`].
 //!
 //! ```
 //! use aquamilr_sim::{Model, Scenario, run_trial, record::Discard};
@@ -16,7 +17,7 @@
 //!     "lattice": {"layout": "none"},
 //!     "trial": {"max_time_s": 2.0}
 //! })).unwrap();
-//! let model = Model::new(&scenario).unwrap();
+//! let model = Model::new(&scenario);
 //! let result = run_trial(&model, 7, &mut Discard).unwrap();
 //! assert_eq!(result.duration_s, 2.0);
 //! ```
@@ -26,13 +27,16 @@ pub mod contacts;
 pub mod error;
 pub mod fluid;
 pub mod hull;
+pub mod keys;
 pub mod lattice;
 pub mod model;
 pub mod record;
+pub mod rules;
 pub mod scenario;
 pub mod seed;
 pub mod servo;
 pub mod trial;
+pub mod valid;
 pub mod world;
 
 /// A hash of the physics and controller code, the vendored rapier's patch and the versions of
@@ -43,9 +47,11 @@ pub const MODEL_FINGERPRINT: &str = env!("AQUAMILR_MODEL_FINGERPRINT");
 pub use body::Pose2;
 pub use contacts::PostForce;
 pub use error::SimError;
-pub use hull::{SegmentHull, segment_hull};
-pub use model::Model;
+pub use hull::SegmentHull;
+pub use model::{Model, segment_hull};
 pub use record::{BodyRecord, Discard, Outcome, Sink, TickRecord, TrialResult};
+pub use rules::{Moment, TrialRules};
 pub use scenario::Scenario;
 pub use trial::{SimRobot, Start, controller, place, run_trial, servo_reading, start_world};
+pub use valid::ValidScenario;
 pub use world::World;

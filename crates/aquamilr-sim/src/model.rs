@@ -1,15 +1,14 @@
-//! The immutable model of a scenario: every derived quantity the step needs, computed once.
+//! The immutable model of a validated scenario: every derived quantity the step and the trial
+//! need, compiled once. The model holds no scenario: what it needs, it holds in the units and
+//! counts the step uses (steps per tick, window lengths, the solver's settings).
 
-use aquamilr_control::{
-    CableGeometry, CompliancePolicy, ControlError, ControllerConfig, FeedbackParams, PolicyForm, Serpenoid,
-};
+use aquamilr_control::{CableGeometry, ControllerConfig, LoadSignal, SEGMENT_COUNT};
 
-use crate::error::SimError;
 use crate::fluid::{SegmentFluid, immersed_depth_m};
 use crate::hull::{SegmentHull, hulls};
-use crate::lattice::post_centres;
-use crate::scenario::{Policy, SEGMENT_COUNT, Scenario};
+use crate::rules::TrialRules;
 use crate::servo::ServoModel;
+use crate::valid::ValidScenario;
 
 /// One rigid segment.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -24,11 +23,42 @@ pub struct SegmentModel {
     pub fluid: SegmentFluid,
 }
 
+/// A spring and damper about a joint.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct JointSpring {
+    /// Stiffness, N m/rad.
+    pub stiffness_nm_per_rad: f64,
+    /// Damping, N m s/rad.
+    pub damping_nms_per_rad: f64,
+}
+
+/// rapier's settings for the step.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Solver {
+    /// Physics step, s.
+    pub dt_s: f64,
+    /// Solver substeps per step.
+    pub substeps: usize,
+    /// Projected Gauss-Seidel iterations per substep.
+    pub iterations: usize,
+    /// rapier's length unit, m.
+    pub length_unit_m: f64,
+}
+
+/// The start placement's rules (`trial.*`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Placement {
+    /// The body's centre starts at least this far inside the region's edge, m.
+    pub margin_m: f64,
+    /// Least distance between the start hull and any post, m.
+    pub clearance_m: f64,
+    /// Start poses tried before giving up.
+    pub attempts: u32,
+}
+
 /// A scenario made ready to simulate.
 #[derive(Clone, Debug)]
 pub struct Model {
-    /// The scenario it was built from, fully resolved.
-    pub scenario: Scenario,
     /// The controller every trial runs.
     pub controller: ControllerConfig,
     /// Cable geometry, m.
@@ -39,26 +69,50 @@ pub struct Model {
     pub hull: [SegmentHull; SEGMENT_COUNT],
     /// Mechanical range of each joint, +- rad.
     pub joint_range_rad: f64,
+    /// The sleeve's spring and damper about each joint.
+    pub sleeve: JointSpring,
+    /// The segments' mechanical stop past the joint range.
+    pub stop: JointSpring,
     /// The servos.
     pub servo: ServoModel,
+    /// The register each servo reports as its load (`compliance.load_signal`).
+    pub load_signal: LoadSignal,
     /// Post centres, m (sorted by row then x for a grid; as given for a list).
     pub posts_m: Vec<[f64; 2]>,
+    /// Post radius, m.
+    pub post_radius_m: f64,
+    /// Hull-post Coulomb friction.
+    pub friction: f64,
+    /// Hull-post restitution.
+    pub restitution: f64,
+    /// rapier's settings.
+    pub solver: Solver,
     /// Physics steps per control tick.
     pub steps_per_tick: usize,
-    /// Jam window in control ticks.
+    /// Physics steps per register window (`servo.load_window_s`).
+    pub window_steps: usize,
+    /// Control period, s.
+    pub tick_s: f64,
+    /// Control rate, Hz.
+    pub rate_hz: f64,
+    /// How a trial ends.
+    pub rules: TrialRules,
+    /// The jam window in control ticks.
     pub jam_window_ticks: usize,
+    /// Where a trial may start.
+    pub placement: Placement,
     /// Weight of the newest step in the low-passed axial acceleration of the added-mass
     /// correction, `1 - exp(-dt / sim.added_mass_filter_s)` (1: unfiltered).
     pub added_mass_blend: f64,
 }
 
+/// Below this fraction of a step a time counts as the step's own (tick times are sums of
+/// floating-point periods).
+const STEP_EPSILON: f64 = 1e-6;
+
 impl Model {
     /// Builds the model of a validated scenario.
-    pub fn new(scenario: &Scenario) -> Result<Self, SimError> {
-        scenario.validate()?;
-        let geometry = scenario.cable_geometry();
-        let controller = controller_config(scenario);
-
+    pub fn new(scenario: &ValidScenario) -> Self {
         let fluid = &scenario.fluid;
         let body = &scenario.body;
         let depth = immersed_depth_m(body.width_m, fluid.immersed_fraction);
@@ -92,26 +146,54 @@ impl Model {
             backdrive_torque_nm: servo.backdrive_torque_nm,
             cable_stiffness_n_per_m: scenario.cable.stiffness_n_per_mm * 1e3,
             cable_damping_n_s_per_m: scenario.cable.damping_n_s_per_m,
-            overload_time_s: servo.overload_time_s,
         };
-        let window_s = scenario.trial.jam_window_periods / scenario.gait.temporal_freq_hz;
-        Ok(Self {
-            scenario: scenario.clone(),
+        let sim = &scenario.sim;
+        let controller = scenario.controller().clone();
+        let rate_hz = controller.rate_hz;
+        let rules = TrialRules::of(scenario);
+        Self {
+            geometry: controller.policy.geometry,
+            joint_range_rad: controller.joint_range_rad,
+            load_signal: controller.load_signal,
             controller,
-            geometry,
             segments,
-            hull: hulls(&scenario.body.segment_length_m, scenario.body.width_m),
-            joint_range_rad: scenario.body.joint_range_deg.to_radians(),
+            hull: hulls(&body.segment_length_m, body.width_m),
+            sleeve: JointSpring {
+                stiffness_nm_per_rad: body.sleeve_stiffness_nm_per_rad,
+                damping_nms_per_rad: body.sleeve_damping_nms_per_rad,
+            },
+            stop: JointSpring {
+                stiffness_nm_per_rad: body.stop_stiffness_nm_per_rad,
+                damping_nms_per_rad: body.stop_damping_nms_per_rad,
+            },
             servo,
-            posts_m: post_centres(&scenario.lattice)?,
-            steps_per_tick: scenario.steps_per_tick(),
-            jam_window_ticks: (window_s * scenario.control.rate_hz).ceil() as usize,
-            added_mass_blend: if scenario.sim.added_mass_filter_s > 0.0 {
-                1.0 - (-scenario.sim.dt_s / scenario.sim.added_mass_filter_s).exp()
+            posts_m: scenario.posts_m().to_vec(),
+            post_radius_m: scenario.lattice.post_diameter_m / 2.0,
+            friction: scenario.lattice.friction,
+            restitution: scenario.lattice.restitution,
+            solver: Solver {
+                dt_s: sim.dt_s,
+                substeps: sim.substeps,
+                iterations: sim.solver_iterations,
+                length_unit_m: sim.length_unit_m,
+            },
+            steps_per_tick: (1.0 / (rate_hz * sim.dt_s)).round() as usize,
+            window_steps: (scenario.servo.load_window_s / sim.dt_s).round().max(1.0) as usize,
+            tick_s: 1.0 / rate_hz,
+            rate_hz,
+            jam_window_ticks: (rules.jam_window_s * rate_hz).ceil() as usize,
+            rules,
+            placement: Placement {
+                margin_m: scenario.trial.start_margin_m,
+                clearance_m: scenario.trial.start_clearance_m,
+                attempts: scenario.trial.placement_attempts,
+            },
+            added_mass_blend: if sim.added_mass_filter_s > 0.0 {
+                1.0 - (-sim.dt_s / sim.added_mass_filter_s).exp()
             } else {
                 1.0
             },
-        })
+        }
     }
 
     /// Segment lengths, head first, m.
@@ -124,92 +206,33 @@ impl Model {
         self.segments.iter().map(|s| s.length_m).sum()
     }
 
-    /// Control period, s.
-    pub fn tick_s(&self) -> f64 {
-        1.0 / self.scenario.control.rate_hz
-    }
-
     /// Physics step, s.
     pub fn dt_s(&self) -> f64 {
-        self.scenario.sim.dt_s
+        self.solver.dt_s
     }
 
-    /// Post radius, m.
-    pub fn post_radius_m(&self) -> f64 {
-        self.scenario.lattice.post_diameter_m / 2.0
-    }
-
-    /// Whether a point lies inside the lattice region.
-    pub fn in_region(&self, x_m: f64, y_m: f64) -> bool {
-        let [width, height] = self.scenario.lattice.region_m;
-        (0.0..=width).contains(&x_m) && (0.0..=height).contains(&y_m)
+    /// The whole physics steps due by time `t_s`: the one clock of every simulated robot (a
+    /// trial's ticks, the simulated bus's axes, tests). A time within a millionth of a step of
+    /// a step's end counts as reaching it.
+    pub fn steps_due(&self, t_s: f64) -> u64 {
+        (t_s / self.solver.dt_s + STEP_EPSILON).floor().max(0.0) as u64
     }
 }
 
-/// The controller a scenario describes (eq. 1 gait, eq. 2-3 policy, eq. 4 feedback).
-pub fn controller_config(scenario: &Scenario) -> ControllerConfig {
-    let geometry = scenario.cable_geometry();
-    let gait = Serpenoid {
-        amplitude_rad: scenario.gait.amplitude_deg.to_radians(),
-        spatial_freq: scenario.gait.spatial_freq,
-        temporal_freq_hz: scenario.gait.temporal_freq_hz,
-    };
-    let compliance = &scenario.compliance;
-    let feedback = compliance.feedback.then(|| feedback_params(scenario));
-    ControllerConfig {
-        gait,
-        policy: CompliancePolicy {
-            geometry,
-            slack_m_per_rad: compliance.slack_mm_per_deg * 1e-3 * 180.0 / std::f64::consts::PI,
-            form: match compliance.policy {
-                Policy::AsRun => PolicyForm::AsRun,
-                Policy::AsPrinted => PolicyForm::AsPrinted,
-            },
-        },
-        g: compliance.g.per_joint(),
-        feedback,
-        joint_range_rad: scenario.body.joint_range_deg.to_radians(),
-    }
-}
-
-/// Eq. 4's constants as the scenario sets them (used only with `compliance.feedback`).
-pub fn feedback_params(scenario: &Scenario) -> FeedbackParams {
-    let compliance = &scenario.compliance;
-    FeedbackParams {
-        thresholds: compliance.thresholds.clone(),
-        step: compliance.step,
-        hold_ticks: (compliance.hold_s * scenario.control.rate_hz).round() as u32,
-    }
-}
-
-/// A controller parameter's error under the scenario key it comes from (`thresholds[1]` is
-/// `compliance.thresholds[1]`), its value in the scenario's unit.
-pub fn controller_error(error: ControlError) -> SimError {
-    let ControlError::OutOfRange { field, value, allowed } = error;
-    let (name, index) = field.split_at(field.find('[').unwrap_or(field.len()));
-    let (key, value) = match name {
-        "thresholds" => ("compliance.thresholds", value),
-        "step" => ("compliance.step", value),
-        "g" => ("compliance.g", value),
-        "amplitude_rad" => ("gait.amplitude_deg", value.to_degrees()),
-        "spatial_freq" => ("gait.spatial_freq", value),
-        "temporal_freq_hz" => ("gait.temporal_freq_hz", value),
-        "joint_range_rad" => ("body.joint_range_deg", value.to_degrees()),
-        "slack_m_per_rad" => ("compliance.slack_mm_per_deg", value * std::f64::consts::PI / 180.0 * 1e3),
-        "lc_m" => ("cable.lc_mm", value * 1e3),
-        "lj_m" => ("cable.lj_mm", value * 1e3),
-        other => (other, value),
-    };
-    SimError::scenario(format!("{key}{index}"), format!("{value} is out of range: allowed {allowed}"))
+/// The hull of segment `segment` (0 = head) of `model`: what the colliders, the start
+/// placement, trial.svg and the replay draw.
+pub fn segment_hull(model: &Model, segment: usize) -> SegmentHull {
+    model.hull[segment]
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::scenario::Scenario;
 
     #[test]
     fn default_model_has_the_documented_estimates() {
-        let model = Model::new(&Scenario::default()).unwrap();
+        let model = Model::new(&Scenario::default().validate().unwrap());
         assert_eq!(model.posts_m.len(), 85);
         assert!((model.body_length_m() - 0.66).abs() < 1e-12);
         let dry: f64 = model.segments.iter().map(|s| s.mass_kg).sum();
@@ -220,5 +243,16 @@ mod tests {
         assert_eq!(model.steps_per_tick, 10);
         // 2 periods of 20 s at 20 Hz.
         assert_eq!(model.jam_window_ticks, 800);
+        assert_eq!(model.window_steps, 10);
+    }
+
+    #[test]
+    fn steps_due_counts_whole_steps_reached() {
+        let model = Model::new(&Scenario::default().validate().unwrap());
+        // Tick times are sums of 0.05 s periods: 0.15000000000000002 is 30 steps of 5 ms.
+        assert_eq!(model.steps_due(0.05 + 0.05 + 0.05), 30);
+        assert_eq!(model.steps_due(0.0049), 0);
+        assert_eq!(model.steps_due(0.0051), 1);
+        assert_eq!(model.steps_due(0.15 - 1e-12), 30);
     }
 }

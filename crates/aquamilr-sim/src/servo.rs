@@ -25,9 +25,7 @@
 //! modelled as rigid makes every row as stiff as the servo's damping against link inertias a
 //! hundred times smaller, and the solve then needs tens of iterations to converge.
 
-use aquamilr_control::{CableGeometry, Side};
-
-use crate::scenario::LoadSignal;
+use aquamilr_control::{CableGeometry, LoadSignal, Side};
 
 /// Fraction of stall torque at which a servo counts as stalled for the overload timer.
 pub const STALL_FRACTION: f64 = 0.99;
@@ -60,8 +58,6 @@ pub struct ServoModel {
     pub cable_stiffness_n_per_m: f64,
     /// Damping of a cable's stretch, N s/m.
     pub cable_damping_n_s_per_m: f64,
-    /// Time at stall before the overload shutdown, s.
-    pub overload_time_s: f64,
 }
 
 impl ServoModel {
@@ -303,10 +299,10 @@ impl ServoRegisters {
     }
 }
 
-/// Resolution of Present Load: 0.1 % of maximum torque.
-pub const LOAD_STEP: f64 = 0.001;
-/// Resolution of Present PWM: one unit of the 885 that is full drive.
-pub const PWM_STEP: f64 = 1.0 / 885.0;
+/// Resolution of Present Load: one unit of the register's full scale (0.1 % of maximum torque).
+pub const LOAD_STEP: f64 = 1.0 / aquamilr_xl430::LOAD_FULL_SCALE;
+/// Resolution of Present PWM: one unit of the PWM limit that is full drive.
+pub const PWM_STEP: f64 = 1.0 / aquamilr_xl430::PWM_LIMIT_MAX as f64;
 
 /// `value` rounded to a whole number of `step`s.
 pub fn quantize(value: f64, step: f64) -> f64 {
@@ -360,7 +356,6 @@ mod tests {
             backdrive_torque_nm: 0.05,
             cable_stiffness_n_per_m: 1e5,
             cable_damping_n_s_per_m: 20.0,
-            overload_time_s: 1.0,
         }
     }
 

@@ -12,12 +12,13 @@ use parry2d_f64::math::{Pose, Vector};
 use parry2d_f64::shape::{Ball, Capsule};
 use rand::RngExt;
 
-use crate::body::{Pose2, centred_poses};
+use aquamilr_control::{Pose2, SEGMENT_COUNT};
+
+use crate::body::centred_poses;
 use crate::error::SimError;
-use crate::hull::segment_hull;
-use crate::model::Model;
+use crate::model::{Model, segment_hull};
 use crate::record::{Outcome, TrialResult};
-use crate::scenario::SEGMENT_COUNT;
+use crate::rules::Moment;
 use crate::seed::{Stream, rng};
 use crate::world::World;
 
@@ -32,13 +33,13 @@ pub struct Start {
 
 /// Whether the hull at `poses` keeps `clearance_m` from every post.
 pub fn clear_of_posts(model: &Model, poses: &[Pose2; SEGMENT_COUNT], clearance_m: f64) -> bool {
-    let post = Ball::new(model.post_radius_m());
+    let post = Ball::new(model.post_radius_m);
     poses.iter().enumerate().all(|(k, pose)| {
         let shape = segment_hull(model, k);
         let hull =
             Capsule::new(Vector::new(shape.back_m, 0.0), Vector::new(shape.front_m, 0.0), shape.radius_m);
         let at = Pose::new(Vector::new(pose.x_m, pose.y_m), pose.heading_rad);
-        let reach = shape.reach_m() + model.post_radius_m() + clearance_m;
+        let reach = shape.reach_m() + model.post_radius_m + clearance_m;
         model.posts_m.iter().all(|centre| {
             if (centre[0] - pose.x_m).hypot(centre[1] - pose.y_m) > reach {
                 return true;
@@ -54,26 +55,26 @@ pub fn clear_of_posts(model: &Model, poses: &[Pose2; SEGMENT_COUNT], clearance_m
 /// Draws the start: the body in its t = 0 gait shape, its centre uniform in the region less
 /// `trial.start_margin_m`, its heading uniform, redrawn until clear of every post.
 pub fn place(model: &Model, seed: u64) -> Result<Start, SimError> {
-    let trial = &model.scenario.trial;
-    let [width, height] = model.scenario.lattice.region_m;
-    let margin = trial.start_margin_m;
+    let placement = &model.placement;
+    let [width, height] = model.rules.region_m;
+    let margin = placement.margin_m;
     let alpha_rad = model.controller.gait.suggested_angles_rad(0.0);
     let lengths = model.segment_lengths_m();
     let mut rng = rng(seed, Stream::Placement);
-    for _ in 0..trial.placement_attempts {
+    for _ in 0..placement.attempts {
         let centre = [rng.random_range(margin..=width - margin), rng.random_range(margin..=height - margin)];
         let heading = rng.random_range(-std::f64::consts::PI..std::f64::consts::PI);
         let poses = centred_poses(&lengths, centre, heading, &alpha_rad);
-        if clear_of_posts(model, &poses, trial.start_clearance_m) {
+        if clear_of_posts(model, &poses, placement.clearance_m) {
             return Ok(Start { poses, alpha_rad });
         }
     }
-    Err(SimError::Placement { attempts: trial.placement_attempts, body_length_m: model.body_length_m() })
+    Err(SimError::Placement { attempts: placement.attempts, body_length_m: model.body_length_m() })
 }
 
-/// The controller of `model`; an invalid configuration is reported under its scenario key.
-pub fn controller(model: &Model) -> Result<Controller, SimError> {
-    Controller::new(model.controller.clone()).map_err(crate::model::controller_error)
+/// The controller of `model`, at rest.
+pub fn controller(model: &Model) -> Controller {
+    Controller::new(model.controller.clone())
 }
 
 /// The start of a trial, as the simulator and the simulated bus both begin: the body placed for
@@ -82,7 +83,7 @@ pub fn controller(model: &Model) -> Result<Controller, SimError> {
 pub fn start_world(model: &Model, seed: u64) -> Result<World, SimError> {
     let start = place(model, seed)?;
     let idle = [CablePair::<ServoReading>::default(); JOINT_COUNT];
-    let first_goals = controller(model)?.tick(0.0, &idle).goals_m;
+    let first_goals = controller(model).tick(0.0, &idle).goals_m;
     Ok(World::new(model, &start.poses, &start.alpha_rad, &first_goals))
 }
 
@@ -91,7 +92,7 @@ pub fn start_world(model: &Model, seed: u64) -> Result<World, SimError> {
 pub fn servo_reading(model: &Model, world: &World, joint: usize, side: Side) -> ServoReading {
     ServoReading {
         cable_length_m: world.cables()[joint].get(side).length_m,
-        load_fraction: world.registers()[joint].get(side).reading(model.scenario.compliance.load_signal),
+        load_fraction: world.registers()[joint].get(side).reading(model.load_signal),
     }
 }
 
@@ -113,14 +114,6 @@ impl<'a> SimRobot<'a> {
     /// The robot in `world`, its time taken as 0.
     pub fn from_world(model: &'a Model, world: World) -> Self {
         Self { model, world, steps: 0 }
-    }
-
-    /// Integrates one control period.
-    pub fn advance_tick(&mut self) {
-        for _ in 0..self.model.steps_per_tick {
-            self.world.step(self.model);
-            self.steps += 1;
-        }
     }
 }
 
@@ -145,9 +138,9 @@ impl Plant for SimRobot<'_> {
         self.steps as f64 * self.model.dt_s()
     }
 
-    /// Integrates whole `sim.dt_s` steps up to `t_s`.
+    /// Integrates the whole `sim.dt_s` steps due by `t_s` ([`Model::steps_due`]).
     fn advance_to(&mut self, t_s: f64) -> Result<(), Infallible> {
-        let due = (t_s / self.model.dt_s()).round() as u64;
+        let due = self.model.steps_due(t_s);
         while self.steps < due {
             self.world.step(self.model);
             self.steps += 1;
@@ -192,23 +185,20 @@ struct Judge<'m, S> {
 }
 
 impl<S: Sink> Judge<'_, S> {
+    /// The trial's rules ([`crate::rules::TrialRules::decide`]) at this tick: the head one jam
+    /// window (in ticks) before is the head of `jam_window_ticks` ticks ago.
     fn outcome(&self, tick: &TickRecord) -> Option<Outcome> {
         let (model, body) = (self.model, tick.body());
         let k = self.heads.len();
         let window = model.jam_window_ticks;
-        if body.longest_stall_s >= model.servo.overload_time_s {
-            Some(Outcome::MotorFailure)
-        } else if !model.in_region(body.head.x_m, body.head.y_m) {
-            Some(Outcome::Traversed)
-        } else if k >= window
-            && self.heads[k - window].distance_m(&body.head) < model.scenario.trial.jam_distance_m
-        {
-            Some(Outcome::Jammed)
-        } else if tick.t_s >= model.scenario.trial.max_time_s - 1e-9 {
-            Some(Outcome::Timeout)
-        } else {
-            None
-        }
+        let position = |pose: &Pose2| [pose.x_m, pose.y_m];
+        model.rules.decide(&Moment {
+            t_s: tick.t_s,
+            head_m: position(&body.head),
+            head_window_before_m: (k >= window).then(|| position(&self.heads[k - window])),
+            longest_stall_s: body.longest_stall_s,
+            last: model.rules.out_of_time(tick.t_s),
+        })
     }
 }
 
@@ -233,10 +223,10 @@ pub fn run_trial<S: Sink>(model: &Model, seed: u64, sink: &mut S) -> Result<Tria
 where
     S::Error: std::fmt::Display,
 {
-    let mut controller = controller(model)?;
+    let mut controller = controller(model);
     let mut robot = SimRobot::from_world(model, start_world(model, seed)?);
     let mut judge = Judge { model, sink, heads: Vec::new(), decided: None };
-    let schedule = Schedule { rate_hz: model.scenario.control.rate_hz, duration_s: f64::INFINITY };
+    let schedule = Schedule { rate_hz: model.rate_hz, duration_s: f64::INFINITY };
     let report = control_loop::run(&mut controller, &mut robot, schedule, &mut judge);
     let t_s = schedule.time_s(report.ticks_run);
     match report.end {

@@ -34,11 +34,10 @@
 use aquamilr_control::{CableGoals, CablePair, JOINT_COUNT, Side};
 use rapier2d_f64::prelude::*;
 
-use crate::body::Pose2;
+use aquamilr_control::{Pose2, SEGMENT_COUNT};
+
 use crate::contacts::{PostContacts, PostForce};
-use crate::hull::segment_hull;
-use crate::model::Model;
-use crate::scenario::SEGMENT_COUNT;
+use crate::model::{Model, segment_hull};
 use crate::servo::{BoundedRow, CableState, ServoRegisters, WindowSums, stop_row};
 
 /// Collision group of the body's segments (they collide with posts only).
@@ -107,17 +106,15 @@ impl World {
         alpha_rad: &[f64; JOINT_COUNT],
         goals_m: &CableGoals,
     ) -> Self {
-        let scenario = &model.scenario;
         let mut physics = PhysicsWorld::new();
         physics.gravity = Vector::ZERO;
         let parameters = &mut physics.integration_parameters;
-        parameters.dt = model.dt_s();
-        parameters.num_solver_iterations = scenario.sim.substeps;
-        parameters.num_internal_pgs_iterations = scenario.sim.solver_iterations;
-        parameters.length_unit = scenario.sim.length_unit_m;
+        parameters.dt = model.solver.dt_s;
+        parameters.num_solver_iterations = model.solver.substeps;
+        parameters.num_internal_pgs_iterations = model.solver.iterations;
+        parameters.length_unit = model.solver.length_unit_m;
         parameters.warmstart_joints = true;
 
-        let lattice = &scenario.lattice;
         let segments: [RigidBodyHandle; SEGMENT_COUNT] = std::array::from_fn(|k| {
             let segment = &model.segments[k];
             let added_mass = segment.fluid.lateral_added_mass_kg;
@@ -136,8 +133,8 @@ impl World {
                 hull.radius_m,
             )
             .density(0.0)
-            .friction(lattice.friction)
-            .restitution(lattice.restitution)
+            .friction(model.friction)
+            .restitution(model.restitution)
             .collision_groups(InteractionGroups::new(
                 BODY_GROUP,
                 POST_GROUP,
@@ -146,11 +143,11 @@ impl World {
             physics.insert(body, collider).0
         });
         for (index, centre) in model.posts_m.iter().enumerate() {
-            let post = ColliderBuilder::ball(model.post_radius_m())
+            let post = ColliderBuilder::ball(model.post_radius_m)
                 .translation(Vector::new(centre[0], centre[1]))
                 .user_data(index as u128)
-                .friction(lattice.friction)
-                .restitution(lattice.restitution)
+                .friction(model.friction)
+                .restitution(model.restitution)
                 .collision_groups(InteractionGroups::new(POST_GROUP, BODY_GROUP, InteractionTestMode::And));
             physics.insert_collider(post, None);
         }
@@ -179,7 +176,6 @@ impl World {
                 CableState::at_rest(&model.geometry, side, alpha_rad[j], *goals_m[j].get(side))
             })
         });
-        let window_steps = (scenario.servo.load_window_s / model.dt_s()).round().max(1.0) as usize;
         Self {
             physics,
             segments,
@@ -190,7 +186,7 @@ impl World {
             row_torque_nm: [[0.0; ROWS]; JOINT_COUNT],
             window: [CablePair::default(); JOINT_COUNT],
             registers: [CablePair::default(); JOINT_COUNT],
-            window_steps,
+            window_steps: model.window_steps,
             steps_in_window: 0,
             axial_accel_m_s2: [0.0; SEGMENT_COUNT],
             external_joint_torque_nm: [0.0; JOINT_COUNT],
@@ -307,11 +303,10 @@ impl World {
     pub fn step(&mut self, model: &Model) {
         let dt = model.dt_s();
         // The solver's own step: a motor's impulse is per substep.
-        let dt_solver = dt / model.scenario.sim.substeps as f64;
+        let dt_solver = dt / model.solver.substeps as f64;
         // The body is read once before rapier's step and once after.
         let poses = self.segment_poses();
         let angles = Self::joint_angles_rad(&poses);
-        let body = &model.scenario.body;
         let mut joint_torque = self.external_joint_torque_nm;
         for j in 0..JOINT_COUNT {
             let alpha = angles[j];
@@ -319,8 +314,8 @@ impl World {
             let cables = &self.cables[j];
             let rows = JointRows {
                 stop: stop_row(
-                    body.stop_stiffness_nm_per_rad,
-                    body.stop_damping_nms_per_rad,
+                    model.stop.stiffness_nm_per_rad,
+                    model.stop.damping_nms_per_rad,
                     model.joint_range_rad,
                     alpha,
                     dt,
@@ -336,8 +331,8 @@ impl World {
                 ),
             };
             // The sleeve: a weak spring towards straight and a damper, explicit.
-            joint_torque[j] += -body.sleeve_stiffness_nm_per_rad * alpha
-                - body.sleeve_damping_nms_per_rad * self.joint_rate_rad_s[j];
+            joint_torque[j] += -model.sleeve.stiffness_nm_per_rad * alpha
+                - model.sleeve.damping_nms_per_rad * self.joint_rate_rad_s[j];
             for (k, (row, handle)) in rows.all().into_iter().zip(self.joints[j]).enumerate() {
                 let (least, most) = row.motor_force_bounds_nm();
                 let joint =

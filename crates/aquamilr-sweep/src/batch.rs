@@ -70,7 +70,7 @@ mod tests {
                 "trial": {"max_time_s": 1.0}
             }))
             .unwrap();
-            Model::new(&scenario).unwrap()
+            Model::new(&scenario)
         };
         let trials =
             [(0, 5), (1, 5), (0, 2), (1, 9), (0, 7)].map(|(model, seed)| BatchTrial { model, seed }).to_vec();

@@ -1,6 +1,8 @@
 //! The paper's claims, each checked against a finished sweep: the simulator's numbers beside
 //! the paper's, and a verdict with its reason.
 
+use aquamilr_keys::Key;
+use aquamilr_sim::keys::{AMPLITUDE, FEEDBACK, G, OMEGA, XI, key_info};
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
@@ -60,13 +62,13 @@ impl<'a> Finished<'a> {
     }
 
     /// The summary of the configuration whose varied `key`s have the given values.
-    pub fn at(&self, wanted: &[(&str, f64)]) -> Option<&Summary> {
+    pub fn at(&self, wanted: &[(&Key, f64)]) -> Option<&Summary> {
         self.plan.configurations.iter().find_map(|c| {
             let matches = wanted.iter().all(|(key, value)| {
                 self.plan
                     .varied_keys
                     .iter()
-                    .position(|k| k == key)
+                    .position(|k| k == *key)
                     .is_some_and(|i| number(&c.values[i]) == Some(*value))
             });
             matches.then(|| &self.summaries[c.index])
@@ -74,7 +76,7 @@ impl<'a> Finished<'a> {
     }
 
     /// The summary at a boolean key.
-    pub fn at_flag(&self, key: &str, value: bool) -> Option<&Summary> {
+    pub fn at_flag(&self, key: &Key, value: bool) -> Option<&Summary> {
         self.plan.configurations.iter().find_map(|c| {
             let i = self.plan.varied_keys.iter().position(|k| k == key)?;
             (c.values[i] == Value::Bool(value)).then(|| &self.summaries[c.index])
@@ -107,9 +109,8 @@ pub fn g_sweep(sweep: &Finished) -> Vec<ClaimCheck> {
     let experiment = sweep.plan.definition.name.clone();
     let mut checks = Vec::new();
     let gs = [0.0, 0.25, 0.5, 0.75, 1.0, 1.25, 1.5];
-    let all: Vec<(f64, &Summary)> =
-        gs.iter().filter_map(|&g| sweep.at(&[("compliance.g", g)]).map(|s| (g, s))).collect();
-    if let Some(one) = sweep.at(&[("compliance.g", 1.0)]) {
+    let all: Vec<(f64, &Summary)> = gs.iter().filter_map(|&g| sweep.at(&[(&G, g)]).map(|s| (g, s))).collect();
+    if let Some(one) = sweep.at(&[(&G, 1.0)]) {
         let best = all.iter().map(|(_, s)| s.success_rate).fold(0.0, f64::max);
         let verdict = if one.success_rate >= 0.9 && one.success_rate >= best - 1e-12 {
             Verdict::Reproduced
@@ -136,7 +137,7 @@ pub fn g_sweep(sweep: &Finished) -> Vec<ClaimCheck> {
         });
     }
     let low: Vec<&(f64, &Summary)> = all.iter().filter(|(g, _)| *g < 0.75).collect();
-    if let (false, Some(one)) = (low.is_empty(), sweep.at(&[("compliance.g", 1.0)])) {
+    if let (false, Some(one)) = (low.is_empty(), sweep.at(&[(&G, 1.0)])) {
         let worse = low.iter().filter(|(_, s)| s.success_rate < one.success_rate - 0.1).count();
         let jams: usize = low.iter().map(|(_, s)| s.counts[1]).sum();
         let failures: usize = low.iter().map(|(_, s)| s.counts[2]).sum();
@@ -159,7 +160,7 @@ pub fn g_sweep(sweep: &Finished) -> Vec<ClaimCheck> {
         });
     }
     let high: Vec<&(f64, &Summary)> = all.iter().filter(|(g, _)| *g > 1.0).collect();
-    if let (false, Some(one)) = (high.is_empty(), sweep.at(&[("compliance.g", 1.0)])) {
+    if let (false, Some(one)) = (high.is_empty(), sweep.at(&[(&G, 1.0)])) {
         let slower = high
             .iter()
             .all(|(_, s)| s.speed_m_s.0 < 0.5 * one.speed_m_s.0 && s.success_rate < one.success_rate);
@@ -183,8 +184,8 @@ pub fn g_sweep(sweep: &Finished) -> Vec<ClaimCheck> {
     checks
 }
 
-fn success_by<'a>(sweep: &'a Finished, key: &str, values: &[f64], g: f64) -> Vec<(f64, &'a Summary)> {
-    values.iter().filter_map(|&v| sweep.at(&[(key, v), ("compliance.g", g)]).map(|s| (v, s))).collect()
+fn success_by<'a>(sweep: &'a Finished, key: &Key, values: &[f64], g: f64) -> Vec<(f64, &'a Summary)> {
+    values.iter().filter_map(|&v| sweep.at(&[(key, v), (&G, g)]).map(|s| (v, s))).collect()
 }
 
 fn listing(rows: &[(f64, &Summary)], name: &str) -> String {
@@ -196,7 +197,9 @@ fn listing(rows: &[(f64, &Summary)], name: &str) -> String {
 
 /// "G = 1 traverses over a wider range of `key` than G = 0": the number of values at which at
 /// least half the trials traverse.
-fn wider_range(sweep: &Finished, key: &str, name: &str, values: &[f64]) -> ClaimCheck {
+fn wider_range(sweep: &Finished, key: &Key, values: &[f64]) -> ClaimCheck {
+    let symbol = key_info(key).and_then(|info| info.symbol.clone()).unwrap_or_else(|| key.to_string());
+    let name = symbol.as_str();
     let (rigid, compliant) = (success_by(sweep, key, values, 0.0), success_by(sweep, key, values, 1.0));
     let count = |rows: &[(f64, &Summary)]| rows.iter().filter(|(_, s)| s.success_rate >= 0.5).count();
     let mean = |rows: &[(f64, &Summary)]| {
@@ -232,12 +235,10 @@ fn wider_range(sweep: &Finished, key: &str, name: &str, values: &[f64]) -> Claim
 /// Checks the spatial-frequency sweep's claims.
 pub fn xi_sweep(sweep: &Finished) -> Vec<ClaimCheck> {
     let values = [0.3, 0.6, 0.9, 1.2];
-    let mut checks = vec![wider_range(sweep, "gait.spatial_freq", "xi", &values)];
+    let mut checks = vec![wider_range(sweep, &XI, &values)];
     let above: Vec<(f64, f64, &Summary)> = [0.0, 1.0]
         .iter()
-        .flat_map(|&g| {
-            success_by(sweep, "gait.spatial_freq", &[1.2], g).into_iter().map(move |(v, s)| (g, v, s))
-        })
+        .flat_map(|&g| success_by(sweep, &XI, &[1.2], g).into_iter().map(move |(v, s)| (g, v, s)))
         .collect();
     if !above.is_empty() {
         let any = above.iter().any(|(_, _, s)| s.counts[0] > 0);
@@ -258,8 +259,8 @@ pub fn xi_sweep(sweep: &Finished) -> Vec<ClaimCheck> {
 
 /// Checks the amplitude sweep's claims.
 pub fn amplitude_sweep(sweep: &Finished) -> Vec<ClaimCheck> {
-    let mut checks = vec![wider_range(sweep, "gait.amplitude_deg", "A", &[40.0, 55.0, 70.0])];
-    if let Some(s) = sweep.at(&[("gait.amplitude_deg", 55.0), ("compliance.g", 0.0)]) {
+    let mut checks = vec![wider_range(sweep, &AMPLITUDE, &[40.0, 55.0, 70.0])];
+    if let Some(s) = sweep.at(&[(&AMPLITUDE, 55.0), (&G, 0.0)]) {
         let verdict = if s.success_rate >= 0.9 {
             Verdict::Reproduced
         } else if s.success_rate >= 0.5 {
@@ -283,7 +284,7 @@ pub fn omega_sweep(sweep: &Finished) -> Vec<ClaimCheck> {
     let experiment = sweep.plan.definition.name.clone();
     let omegas = [0.025, 0.05, 0.075, 0.1, 0.125, 0.15];
     let rows: Vec<(f64, &Summary)> =
-        omegas.iter().filter_map(|&w| sweep.at(&[("gait.temporal_freq_hz", w)]).map(|s| (w, s))).collect();
+        omegas.iter().filter_map(|&w| sweep.at(&[(&OMEGA, w)]).map(|s| (w, s))).collect();
     let mut checks = Vec::new();
     let low: Vec<&(f64, &Summary)> = rows.iter().filter(|(w, _)| *w <= 0.075 + 1e-12).collect();
     if low.len() >= 2 {
@@ -298,7 +299,7 @@ pub fn omega_sweep(sweep: &Finished) -> Vec<ClaimCheck> {
         let syy: f64 = low.iter().map(|(_, s)| (s.speed_m_s.0 - my).powi(2)).sum();
         let r2 = if sxx > 0.0 && syy > 0.0 { sxy * sxy / (sxx * syy) } else { 0.0 };
         let peak = rows.iter().max_by(|a, b| a.1.speed_m_s.0.total_cmp(&b.1.speed_m_s.0)).expect("rows");
-        let at_075 = sweep.at(&[("gait.temporal_freq_hz", 0.075)]).map(|s| s.speed_m_s.0).unwrap_or(f64::NAN);
+        let at_075 = sweep.at(&[(&OMEGA, 0.075)]).map(|s| s.speed_m_s.0).unwrap_or(f64::NAN);
         let linear = r2 > 0.95 && sxy > 0.0;
         let peak_at_075 = (peak.0 - 0.075).abs() < 1e-9;
         let close = (at_075 / 0.062 - 1.0).abs() < 0.25;
@@ -363,8 +364,7 @@ pub fn omega_sweep(sweep: &Finished) -> Vec<ClaimCheck> {
 
 /// Checks the feedback controller's claims.
 pub fn controller(sweep: &Finished) -> Vec<ClaimCheck> {
-    let (Some(fixed), Some(feedback)) =
-        (sweep.at_flag("compliance.feedback", false), sweep.at_flag("compliance.feedback", true))
+    let (Some(fixed), Some(feedback)) = (sweep.at_flag(&FEEDBACK, false), sweep.at_flag(&FEEDBACK, true))
     else {
         return Vec::new();
     };

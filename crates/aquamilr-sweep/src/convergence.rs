@@ -6,7 +6,7 @@
 
 use std::convert::Infallible;
 
-use aquamilr_sim::{Model, Outcome, Scenario, Sink, TickRecord, run_trial};
+use aquamilr_sim::{Model, Outcome, Sink, TickRecord, ValidScenario, run_trial};
 use rayon::prelude::*;
 
 use crate::error::SweepError;
@@ -80,7 +80,7 @@ impl Sink for LoadTally {
 /// Runs one trial of `model` with `seed` and tallies its loads.
 pub fn trial_loads(model: &Model, seed: u64) -> Result<TrialLoads, SweepError> {
     let mut tally = LoadTally {
-        stall_torque_nm: model.scenario.servo.stall_torque_nm,
+        stall_torque_nm: model.servo.stall_torque_nm,
         load_sum: 0.0,
         load_count: 0,
         unstalled_sum: 0.0,
@@ -115,15 +115,14 @@ pub struct Ensemble {
 
 impl Ensemble {
     /// Runs `scenario` on every seed of `seeds`, in parallel on the current rayon pool.
-    pub fn run(scenario: &Scenario, seeds: &[u64]) -> Result<Self, SweepError> {
-        let model = Model::new(scenario)
-            .map_err(|error| SweepError::Configuration { configuration: scenario.name.clone(), error })?;
+    pub fn run(scenario: &ValidScenario, seeds: &[u64]) -> Result<Self, SweepError> {
+        let model = Model::new(scenario);
         let trials = seeds
             .par_iter()
             .with_max_len(1)
             .map(|&seed| trial_loads(&model, seed))
             .collect::<Result<_, _>>()?;
-        Ok(Self { dt_s: scenario.sim.dt_s, trials })
+        Ok(Self { dt_s: model.dt_s(), trials })
     }
 
     /// Trials.
@@ -185,9 +184,19 @@ pub fn shares_agree(a: usize, n: usize, b: usize, m: usize) -> bool {
 
 impl Comparison {
     /// Runs `scenario` on `seeds` at its step and at its step divided by `factor`.
-    pub fn run(label: &str, scenario: &Scenario, seeds: &[u64], factor: usize) -> Result<Self, SweepError> {
-        let mut fine = scenario.clone();
+    /// A step that does not divide the scenario's windows is refused, naming the key.
+    pub fn run(
+        label: &str,
+        scenario: &ValidScenario,
+        seeds: &[u64],
+        factor: usize,
+    ) -> Result<Self, SweepError> {
+        let mut fine = scenario.scenario().clone();
         fine.sim.dt_s /= factor as f64;
+        let fine = fine.validate().map_err(|error| SweepError::Configuration {
+            configuration: format!("{label} at dt / {factor}"),
+            error,
+        })?;
         Ok(Self {
             label: label.to_string(),
             coarse: Ensemble::run(scenario, seeds)?,

@@ -3,8 +3,8 @@
 
 use std::collections::BTreeMap;
 
-use aquamilr_sim::Scenario;
-use aquamilr_sim::scenario::set_key;
+use aquamilr_keys::Key;
+use aquamilr_sim::{Scenario, ValidScenario};
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
@@ -28,10 +28,10 @@ pub struct SweepDefinition {
     pub seed: u64,
     /// Fixed overrides applied to the base, by dotted key.
     #[serde(default)]
-    pub set: BTreeMap<String, Value>,
+    pub set: BTreeMap<Key, Value>,
     /// The swept keys and their values (keys in sorted order, values in the file's order).
     #[serde(default)]
-    pub grid: BTreeMap<String, Vec<Value>>,
+    pub grid: BTreeMap<Key, Vec<Value>>,
 }
 
 /// One combination of the grid's values.
@@ -41,8 +41,8 @@ pub struct Configuration {
     pub index: usize,
     /// The grid's value for each varied key, in [`Plan::varied_keys`] order.
     pub values: Vec<Value>,
-    /// The fully resolved scenario.
-    pub scenario: Scenario,
+    /// The fully resolved scenario, checked.
+    pub scenario: ValidScenario,
 }
 
 /// Shard `index` of `count`: a slice of a sweep's (configuration, trial) pairs, for running a
@@ -87,7 +87,7 @@ pub struct Plan {
     /// The resolved base scenario document (with `set` applied).
     pub base: Value,
     /// The varied keys, sorted.
-    pub varied_keys: Vec<String>,
+    pub varied_keys: Vec<Key>,
     /// Every configuration.
     pub configurations: Vec<Configuration>,
     /// The slice of the sweep this plan runs (`None`: all of it).
@@ -110,7 +110,7 @@ pub fn trial_seed(sweep_seed: u64, configuration: usize, trial: usize) -> u64 {
 }
 
 /// `key = value, key = value` for messages and labels.
-pub fn describe(keys: &[String], values: &[Value]) -> String {
+pub fn describe(keys: &[Key], values: &[Value]) -> String {
     if keys.is_empty() {
         return "(base)".into();
     }
@@ -128,12 +128,12 @@ impl Plan {
             });
         }
         for (key, value) in &definition.set {
-            set_key(&mut base, key, value.clone()).map_err(|e| SweepError::Definition {
+            key.set(&mut base, value.clone()).map_err(|e| SweepError::Definition {
                 field: format!("set.{key}"),
                 message: e.to_string(),
             })?;
         }
-        let varied_keys: Vec<String> = definition.grid.keys().cloned().collect();
+        let varied_keys: Vec<Key> = definition.grid.keys().cloned().collect();
         let mut combinations: Vec<Vec<Value>> = vec![vec![]];
         for key in &varied_keys {
             let values = &definition.grid[key];
@@ -160,7 +160,7 @@ impl Plan {
             .map(|(index, values)| {
                 let mut document = base.clone();
                 for (key, value) in varied_keys.iter().zip(&values) {
-                    set_key(&mut document, key, value.clone()).map_err(|e| SweepError::Definition {
+                    key.set(&mut document, value.clone()).map_err(|e| SweepError::Definition {
                         field: format!("grid.{key}"),
                         message: e.to_string(),
                     })?;
@@ -209,7 +209,10 @@ mod tests {
             json!({}),
         )
         .unwrap();
-        assert_eq!(plan.varied_keys, ["compliance.g", "gait.spatial_freq"]);
+        assert_eq!(
+            plan.varied_keys.iter().map(Key::to_string).collect::<Vec<_>>(),
+            ["compliance.g", "gait.spatial_freq"]
+        );
         assert_eq!(plan.configurations.len(), 6);
         assert_eq!(plan.configurations[1].values, [json!(0), json!(0.6)]);
         assert_eq!(plan.configurations[3].scenario.gait.spatial_freq, 0.3);

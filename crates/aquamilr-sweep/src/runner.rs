@@ -40,14 +40,7 @@ pub fn run(
     done: &BTreeSet<(usize, usize)>,
     sink: &impl TrialSink,
 ) -> Result<(), SweepError> {
-    let models = plan
-        .configurations
-        .iter()
-        .map(|c| {
-            Model::new(&c.scenario)
-                .map_err(|error| SweepError::Configuration { configuration: c.index.to_string(), error })
-        })
-        .collect::<Result<Vec<_>, _>>()?;
+    let models: Vec<Model> = plan.configurations.iter().map(|c| Model::new(&c.scenario)).collect();
     let pending: Vec<(usize, usize)> = plan.pairs().into_iter().filter(|pair| !done.contains(pair)).collect();
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(jobs.max(1))

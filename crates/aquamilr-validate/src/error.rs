@@ -1,7 +1,6 @@
 //! The validate crate's one error type: why a configuration could not be judged at all (a
 //! failing check is not an error, it is a [`crate::Verdict::Fail`]).
 
-use aquamilr_control::ControlError;
 use aquamilr_sim::SimError;
 
 /// Why a validation could not run.
@@ -24,9 +23,6 @@ pub enum ValidateError {
     /// The baseline's scenario (feedback off) could not be built.
     #[error("the baseline (feedback off): {0}")]
     Baseline(SimError),
-    /// The controller could not be built from the model.
-    #[error("the controller: {0}")]
-    Controller(#[from] ControlError),
     /// A trial could not run (e.g. no clear start pose).
     #[error("the {}trial of seed {seed}: {error}", if *baseline { "baseline's " } else { "" })]
     Trial {

@@ -11,9 +11,7 @@ use aquamilr_control::dynamixel::slots::{SERVO_COUNT, joint_side, slot};
 use aquamilr_control::dynamixel::{CableServo, RobotConfig};
 use aquamilr_control::{CablePair, Controller, JOINT_COUNT, ServoReading, Side};
 use aquamilr_sim::servo::STALL_FRACTION;
-use aquamilr_sim::{Model, Sink, TickRecord};
-
-use crate::error::ValidateError;
+use aquamilr_sim::{Model, Sink, TickRecord, ValidScenario};
 
 /// Tension above which a cable counts as pulling, N.
 pub(crate) const PULLING_TENSION_N: f64 = 1.0;
@@ -66,13 +64,13 @@ pub(crate) struct Spec {
 }
 
 impl Spec {
-    pub(crate) fn new(model: &Model, robot: &RobotConfig) -> Result<Self, ValidateError> {
-        let compliance = &model.scenario.compliance;
+    pub(crate) fn new(scenario: &ValidScenario, model: &Model, robot: &RobotConfig) -> Self {
+        let compliance = &scenario.compliance;
         let reach =
             if compliance.feedback { compliance.step * compliance.thresholds.len() as f64 } else { 0.0 };
         let g_ceiling = compliance.g.per_joint().map(|base| base + reach);
         let geometry = model.geometry;
-        Ok(Self {
+        Self {
             stall_nm: model.servo.stall_torque_nm,
             torque_fractions: std::iter::once(STALL_FRACTION)
                 .chain(compliance.thresholds.iter().copied())
@@ -81,8 +79,8 @@ impl Spec {
             servos: std::array::from_fn(|joint| {
                 CablePair::from_fn(|side| CableServo::from_robot(robot, &geometry, joint, side))
             }),
-            controller: Controller::new(model.controller.clone())?,
-        })
+            controller: Controller::new(model.controller.clone()),
+        }
     }
 }
 

@@ -10,16 +10,15 @@
 //!
 //! ```
 //! use aquamilr_control::dynamixel::RobotConfig;
-//! use aquamilr_sim::{Model, Scenario};
+//! use aquamilr_sim::Scenario;
 //! use aquamilr_validate::{CheckKind, Options, Verdict, validate};
 //!
 //! let scenario = Scenario::from_value(serde_json::json!({
 //!     "lattice": {"layout": "none"},
 //!     "trial": {"max_time_s": 2.0}
 //! })).unwrap();
-//! let model = Model::new(&scenario).unwrap();
 //! let options = Options { trials: 2, seed: 1, jobs: 2, ..Options::default() };
-//! let validation = validate(&model, &RobotConfig::default(), &options).unwrap();
+//! let validation = validate(&scenario, &RobotConfig::default(), &options).unwrap();
 //! let goals = validation.check(CheckKind::GoalPositions).unwrap();
 //! assert_eq!(goals.verdict, Verdict::Pass);
 //! // Two seconds of swimming get no trial out of a 2 m arena: the task is not done.
@@ -40,19 +39,24 @@ pub use error::ValidateError;
 pub use options::{Baseline, Options};
 
 use aquamilr_control::dynamixel::RobotConfig;
-use aquamilr_sim::{Model, TrialResult};
+use aquamilr_sim::{Model, TrialResult, ValidScenario};
 use aquamilr_sweep::{BatchTrial, SweepError, run_batch};
 
 use crate::check::decide;
 use crate::figures::{Figures, Spec, TrialFigures};
 
-/// Simulates `model` on `options.trials` seeds with the robot `robot` (and its baseline on the
-/// same seeds), and judges every figure.
-pub fn validate(model: &Model, robot: &RobotConfig, options: &Options) -> Result<Validation, ValidateError> {
+/// Simulates `scenario` on `options.trials` seeds with the robot `robot` (and its baseline on
+/// the same seeds), and judges every figure.
+pub fn validate(
+    scenario: &ValidScenario,
+    robot: &RobotConfig,
+    options: &Options,
+) -> Result<Validation, ValidateError> {
     check_options(options)?;
-    robot.check_scenario(model.scenario.servo.pulley_radius_mm, model.scenario.control.rate_hz)?;
-    let spec = Spec::new(model, robot)?;
-    let (baseline, mut skipped) = baseline(model, options.baseline)?;
+    robot.check_scenario(scenario.servo.pulley_radius_mm, scenario.controller())?;
+    let model = &Model::new(scenario);
+    let spec = Spec::new(scenario, model, robot);
+    let (baseline, mut skipped) = baseline(scenario, options.baseline)?;
     let models: Vec<&Model> = std::iter::once(model).chain(baseline.as_ref()).collect();
     let trials: Vec<BatchTrial> = (0..models.len())
         .flat_map(|index| {
@@ -67,14 +71,16 @@ pub fn validate(model: &Model, robot: &RobotConfig, options: &Options) -> Result
     let traversal = task_checks::traversal_rate(&results);
     let baseline = baseline.is_some().then(|| task_checks::traversal_rate(&baseline_results));
 
-    let mut checks =
-        vec![servo_checks::cable_speed(&figures, model, robot), servo_checks::stall_time(&figures, model)];
-    checks.extend(servo_checks::time_above_thresholds(&figures, model));
+    let mut checks = vec![
+        servo_checks::cable_speed(&figures, scenario, model, robot),
+        servo_checks::stall_time(&figures, model),
+    ];
+    checks.extend(servo_checks::time_above_thresholds(&figures, scenario));
     checks.push(servo_checks::motor_failures(&results));
     checks.push(task_checks::ending(&results, CheckKind::Jams));
     checks.push(task_checks::ending(&results, CheckKind::Timeouts));
-    checks.push(servo_checks::g_range(&figures, model, &spec));
-    if model.scenario.compliance.feedback {
+    checks.push(servo_checks::g_range(&figures, scenario, &spec));
+    if scenario.compliance.feedback {
         checks.push(task_checks::saturation(&figures, &spec, options.saturation_limit));
     } else {
         skipped.insert(0, skip(CheckKind::Saturation, "fixed G: no feedback controller to saturate"));
@@ -83,12 +89,12 @@ pub fn validate(model: &Model, robot: &RobotConfig, options: &Options) -> Result
     checks.push(servo_checks::compute_time(&figures, robot));
     checks.push(task_checks::traversal(&traversal));
     if let Some(baseline) = &baseline {
-        checks.push(task_checks::against_baseline(&traversal, baseline, &base_g_text(model)));
+        checks.push(task_checks::against_baseline(&traversal, baseline, &base_g_text(scenario)));
     }
     let (verdict, deciding) = decide(&checks);
     Ok(Validation {
-        scenario: model.scenario.name.clone(),
-        controller: describe_controller(model),
+        scenario: scenario.name.clone(),
+        controller: describe_controller(scenario),
         first_seed: options.seed,
         trials: options.trials,
         traversal,
@@ -127,16 +133,20 @@ fn skip(kind: CheckKind, reason: &str) -> Skipped {
 
 /// The baseline's model (the scenario with feedback off, at its base G) if there is one to
 /// run, and otherwise why not.
-fn baseline(model: &Model, baseline: Baseline) -> Result<(Option<Model>, Vec<Skipped>), ValidateError> {
+fn baseline(
+    scenario: &ValidScenario,
+    baseline: Baseline,
+) -> Result<(Option<Model>, Vec<Skipped>), ValidateError> {
     let reason = match baseline {
         Baseline::None => "not asked for (baseline none)",
-        Baseline::FixedG if !model.scenario.compliance.feedback => {
+        Baseline::FixedG if !scenario.compliance.feedback => {
             "feedback is off: the controller is its own baseline"
         }
         Baseline::FixedG => {
-            let mut scenario = model.scenario.clone();
-            scenario.compliance.feedback = false;
-            return Ok((Some(Model::new(&scenario).map_err(ValidateError::Baseline)?), Vec::new()));
+            let mut fixed = scenario.scenario().clone();
+            fixed.compliance.feedback = false;
+            let fixed = fixed.validate().map_err(ValidateError::Baseline)?;
+            return Ok((Some(Model::new(&fixed)), Vec::new()));
         }
     };
     Ok((None, vec![skip(CheckKind::Baseline, reason)]))
@@ -152,18 +162,17 @@ fn trial_error(error: SweepError) -> ValidateError {
 }
 
 /// `1`, or every joint's base G as `[1.0, 1.2, ...]`.
-fn base_g_text(model: &Model) -> String {
-    let g = model.scenario.compliance.g.per_joint();
+fn base_g_text(scenario: &ValidScenario) -> String {
+    let g = scenario.compliance.g.per_joint();
     if g.iter().all(|&value| value == g[0]) { format!("{}", g[0]) } else { format!("{g:?}") }
 }
 
 /// The controller in one line: gait, compliance (fixed G, or eq. 4's feedback with its
 /// constants) and rate.
-pub fn describe_controller(model: &Model) -> String {
-    let scenario = &model.scenario;
+pub fn describe_controller(scenario: &ValidScenario) -> String {
     let gait = &scenario.gait;
     let compliance = &scenario.compliance;
-    let g_text = base_g_text(model);
+    let g_text = base_g_text(scenario);
     let compliance_text = if compliance.feedback {
         format!(
             "base G {g_text} with eq. 4 feedback (thresholds {:?} of stall, step {}, hold {} s, load {})",

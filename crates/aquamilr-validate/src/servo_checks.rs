@@ -3,7 +3,7 @@
 
 use aquamilr_control::dynamixel::RobotConfig;
 use aquamilr_sim::servo::STALL_FRACTION;
-use aquamilr_sim::{Model, Outcome, TrialResult};
+use aquamilr_sim::{Model, Outcome, TrialResult, ValidScenario};
 use aquamilr_xl430::{CONTINUOUS_TORQUE_FRACTION, VELOCITY_UNIT_RPM};
 
 use crate::check::{Check, CheckKind, Verdict};
@@ -38,11 +38,16 @@ fn at_place(place: Option<ServoPlace>) -> String {
 /// no-load speed lags and the joint falls short of the template's curvature (WARN); more than
 /// twice that, and the gait run is not the one commanded (FAIL). Goals of slack cables are
 /// reported, not judged, and the steps of a G change are left out.
-pub(crate) fn cable_speed(figures: &Figures, model: &Model, robot: &RobotConfig) -> Check {
+pub(crate) fn cable_speed(
+    figures: &Figures,
+    scenario: &ValidScenario,
+    model: &Model,
+    robot: &RobotConfig,
+) -> Check {
     let (pulling_m_s, pulling_at) = figures.pulling_m_s;
     let radius_m = model.servo.pulley_radius_m;
     let no_load_m_s = model.servo.no_load_speed_m_s;
-    let no_load = (no_load_m_s, format!("no-load {} rpm", model.scenario.servo.no_load_speed_rpm));
+    let no_load = (no_load_m_s, format!("no-load {} rpm", scenario.servo.no_load_speed_rpm));
     let (limit_m_s, limit_source) = if robot.profile_velocity > 0 {
         let profile_m_s =
             f64::from(robot.profile_velocity) * VELOCITY_UNIT_RPM * std::f64::consts::TAU / 60.0 * radius_m;
@@ -123,8 +128,8 @@ pub(crate) fn stall_time(figures: &Figures, model: &Model) -> Check {
 }
 
 /// Time each servo spends above each of eq. 4's thresholds, worst servo.
-pub(crate) fn time_above_thresholds(figures: &Figures, model: &Model) -> Vec<Check> {
-    let thresholds = &model.scenario.compliance.thresholds;
+pub(crate) fn time_above_thresholds(figures: &Figures, scenario: &ValidScenario) -> Vec<Check> {
+    let thresholds = &scenario.compliance.thresholds;
     thresholds
         .iter()
         .enumerate()
@@ -174,8 +179,8 @@ pub(crate) fn motor_failures(results: &[TrialResult]) -> Check {
 
 /// G stays in the range the controller is defined for: from the base G up to eq. 4's ceiling
 /// (base + step per threshold), inside compliance.g's [0, 10].
-pub(crate) fn g_range(figures: &Figures, model: &Model, spec: &Spec) -> Check {
-    let floor = model.scenario.compliance.g.per_joint().iter().copied().fold(f64::INFINITY, f64::min);
+pub(crate) fn g_range(figures: &Figures, scenario: &ValidScenario, spec: &Spec) -> Check {
+    let floor = scenario.compliance.g.per_joint().iter().copied().fold(f64::INFINITY, f64::min);
     let ceiling = spec.g_ceiling.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     let (lowest, highest) = (figures.g_lowest, figures.g_highest);
     let inside = lowest >= floor.max(0.0) - 1e-9 && highest <= ceiling.min(10.0) + 1e-9;

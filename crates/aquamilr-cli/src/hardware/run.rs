@@ -11,7 +11,7 @@ use aquamilr_control::dynamixel::{
 };
 use aquamilr_control::{Controller, LoopEnd};
 use aquamilr_io::{load_scenario, write_atomically};
-use aquamilr_sim::{Model, Scenario};
+use aquamilr_sim::Scenario;
 use clap::Args;
 use serde_json::json;
 
@@ -59,12 +59,11 @@ struct Plan {
 
 fn plan(args: RobotRunArgs) -> anyhow::Result<Plan> {
     let loaded = load_scenario(&args.scenario, &[]).map_err(|error| usage(format!("{error:#}")))?;
-    let model = Model::new(&loaded.scenario).map_err(|error| usage(format!("{error:#}")))?;
-    let controller = Controller::new(model.controller.clone()).map_err(|error| usage(error.to_string()))?;
+    let controller = Controller::new(loaded.scenario.controller().clone());
     let robot = robot_file::with_port(robot_file::load(&args.robot)?, args.port);
     let scenario = &loaded.scenario;
     robot
-        .check_scenario(scenario.servo.pulley_radius_mm, scenario.control.rate_hz)
+        .check_scenario(scenario.servo.pulley_radius_mm, scenario.controller())
         .map_err(|error| usage(format!("robot file {}: {error}", args.robot.display())))?;
     let duration_s = args.duration.unwrap_or(loaded.scenario.trial.max_time_s);
     if !(duration_s.is_finite() && duration_s > 0.0) {
@@ -78,7 +77,7 @@ fn plan(args: RobotRunArgs) -> anyhow::Result<Plan> {
         return Err(usage(format!("{} already holds a robot log; choose another --log", log_dir.display())));
     }
     let mode = if args.dry_run { StartMode::DryRun } else { StartMode::Live };
-    Ok(Plan { scenario: loaded.scenario, controller, robot, duration_s, mode, log_dir })
+    Ok(Plan { scenario: loaded.scenario.into_scenario(), controller, robot, duration_s, mode, log_dir })
 }
 
 /// Runs the plan on the robot.

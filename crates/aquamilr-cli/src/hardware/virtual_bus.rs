@@ -83,7 +83,7 @@ fn build_bus(args: &VirtualArgs) -> anyhow::Result<(VirtualBus, String)> {
         )));
     }
     let loaded = load_scenario(scenario_path, &[]).map_err(|error| usage(format!("{error:#}")))?;
-    let model = Model::new(&loaded.scenario).map_err(|error| usage(format!("{error:#}")))?;
+    let model = Model::new(&loaded.scenario);
     let robot = sim_robot(args.robot.as_deref())?;
     let bridge = SimBridge::new(model, &robot, args.seed).map_err(|error| usage(format!("{error:#}")))?;
     let bus = bridge.virtual_bus()?;

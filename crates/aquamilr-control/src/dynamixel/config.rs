@@ -49,6 +49,16 @@ pub enum RobotConfigError {
         /// Its value.
         scenario_value: f64,
     },
+    /// The scenario's controller reads a register the robot's servos do not report as the load.
+    #[error(
+        "compliance.load_signal = {signal:?}: the robot's controller reads Present Load (register \
+         126), as the lab's script does; a scenario that reads another register would run another \
+         controller on the servos than in simulation; set compliance.load_signal to \"present_load\""
+    )]
+    LoadSignal {
+        /// The register the scenario names.
+        signal: crate::LoadSignal,
+    },
     /// Two cables given the same servo ID.
     #[error("{first} and {second} are both servo ID {id}: every cable needs its own ID")]
     DuplicateId {
@@ -237,12 +247,21 @@ impl RobotConfig {
 
     /// The rule that the robot file and a scenario describe one robot: the pulley radius
     /// (`pulley_radius_mm`, the scenario's `servo.pulley_radius_mm`) and the control rate
-    /// (`rate_hz`, the scenario's `control.rate_hz`) are the same. Checked once, where a robot
-    /// file meets a scenario: `validate`, `hardware run` and the simulated bus.
-    pub fn check_scenario(&self, pulley_radius_mm: f64, rate_hz: f64) -> Result<(), RobotConfigError> {
+    /// (`rate_hz`, the scenario's `control.rate_hz`, as the scenario's `controller` holds it)
+    /// are the same, and the controller reads the register the servos report as the load,
+    /// Present Load (`compliance.load_signal`). Checked once, where a robot file meets a
+    /// scenario: `validate`, `hardware run` and the simulated bus.
+    pub fn check_scenario(
+        &self,
+        pulley_radius_mm: f64,
+        controller: &crate::ControllerConfig,
+    ) -> Result<(), RobotConfigError> {
+        if controller.load_signal != crate::LoadSignal::PresentLoad {
+            return Err(RobotConfigError::LoadSignal { signal: controller.load_signal });
+        }
         let pairs = [
             ("pulley_radius_mm", self.pulley_radius_mm, "servo.pulley_radius_mm", pulley_radius_mm),
-            ("rate_hz", self.rate_hz, "control.rate_hz", rate_hz),
+            ("rate_hz", self.rate_hz, "control.rate_hz", controller.rate_hz),
         ];
         for (key, value, scenario_key, scenario_value) in pairs {
             if (value - scenario_value).abs() > 1e-9 {

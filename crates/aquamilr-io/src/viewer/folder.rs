@@ -3,7 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
-use aquamilr_sim::{Model, Scenario};
+use aquamilr_sim::{Model, Scenario, ValidScenario};
 use serde_json::Value;
 
 use super::page::replay_html;
@@ -68,15 +68,16 @@ pub fn folder_kind(dir: &Path) -> Result<FolderKind, IoError> {
     }
 }
 
-/// A model of the resolved scenario `document` (from `path`).
-fn model_of(document: &Value, path: &Path) -> Result<Model, IoError> {
+/// The resolved scenario `document` (from `path`) and its model.
+fn model_of(document: &Value, path: &Path) -> Result<(ValidScenario, Model), IoError> {
     let invalid = |reason| IoError::Scenario { path: path.to_path_buf(), reason };
     let scenario = Scenario::from_value(document.clone()).map_err(invalid)?;
-    Model::new(&scenario).map_err(invalid)
+    let model = Model::new(&scenario);
+    Ok((scenario, model))
 }
 
 fn pulley_radius_m(model: &Model) -> f64 {
-    model.scenario.servo.pulley_radius_mm * 1e-3
+    model.servo.pulley_radius_m
 }
 
 /// A field of a JSON file, or an error naming it.
@@ -92,7 +93,7 @@ fn number(document: &Value, key: &str, path: &Path) -> Result<f64, IoError> {
 /// `trajectory` its trajectory.csv.
 pub fn trial_replay(report: &Value, report_path: &Path, trajectory: &CsvTable) -> Result<Replay, IoError> {
     let scenario = field(report, "scenario", report_path)?;
-    let model = model_of(scenario, report_path)?;
+    let (valid, model) = model_of(scenario, report_path)?;
     let text = |key: &str| -> Result<String, IoError> {
         Ok(field(report, key, report_path)?.as_str().unwrap_or_default().to_string())
     };
@@ -110,7 +111,7 @@ pub fn trial_replay(report: &Value, report_path: &Path, trajectory: &CsvTable) -
     Ok(Replay {
         header,
         scene: Some(Scene::of(&model, true)),
-        controller: ControllerSummary::of(&model),
+        controller: ControllerSummary::of(&valid),
         ticks: TickSeries::read(trajectory, RecordSource::Simulated, pulley_radius_m(&model))?,
     })
 }
@@ -124,7 +125,7 @@ pub fn robot_replay(
     track: Option<&HeadTrack>,
 ) -> Result<Replay, IoError> {
     let scenario = field(summary, "scenario", summary_path)?;
-    let model = model_of(scenario, summary_path)?;
+    let (valid, model) = model_of(scenario, summary_path)?;
     let mut ticks = TickSeries::read(trajectory, RecordSource::Robot, pulley_radius_m(&model))?;
     if let Some(track) = track {
         ticks.set_head_track(track);
@@ -139,7 +140,7 @@ pub fn robot_replay(
     let distance_m = ticks.head_distance_m();
     let duration_s = ticks.duration_s();
     let header = ReplayHeader {
-        title: model.scenario.name.clone(),
+        title: scenario.get("name").and_then(Value::as_str).unwrap_or_default().to_string(),
         subtitle: format!("robot run ({mode})"),
         seed: None,
         outcome: outcome_text,
@@ -157,7 +158,7 @@ pub fn robot_replay(
     Ok(Replay {
         header,
         scene: track.map(|_| Scene::of(&model, false)),
-        controller: ControllerSummary::of(&model),
+        controller: ControllerSummary::of(&valid),
         ticks,
     })
 }
@@ -247,9 +248,9 @@ fn sweep_pages(dir: &Path) -> Result<Vec<(PathBuf, String)>, IoError> {
     let sweep: Value = crate::read_json(&dir.join("sweep.json"))?;
     let summary = CsvTable::read(&dir.join("summary.csv"))?;
     let trials = CsvTable::read(&dir.join("trials.csv"))?;
-    let summary_keys =
-        columns_of(&summary, &plan.varied_keys.iter().map(String::as_str).collect::<Vec<_>>())?;
-    let trial_keys = columns_of(&trials, &plan.varied_keys.iter().map(String::as_str).collect::<Vec<_>>())?;
+    let varied: Vec<String> = plan.varied_keys.iter().map(ToString::to_string).collect();
+    let summary_keys = columns_of(&summary, &varied.iter().map(String::as_str).collect::<Vec<_>>())?;
+    let trial_keys = columns_of(&trials, &varied.iter().map(String::as_str).collect::<Vec<_>>())?;
     let summary_names = summary_columns();
     let summary_columns =
         columns_of(&summary, &summary_names.iter().map(String::as_str).collect::<Vec<_>>())?;
@@ -264,7 +265,7 @@ fn sweep_pages(dir: &Path) -> Result<Vec<(PathBuf, String)>, IoError> {
             .varied_keys
             .iter()
             .zip(&configuration.values)
-            .map(|(key, value)| Setting { key: key.clone(), value: value.clone() })
+            .map(|(key, value)| Setting { key: key.to_string(), value: value.clone() })
             .collect();
         let label = settings_text(&settings, "base scenario");
         let cells = varied_columns(&plan, index);
@@ -285,8 +286,7 @@ fn sweep_pages(dir: &Path) -> Result<Vec<(PathBuf, String)>, IoError> {
         let has_replay = trajectory.is_file() && trial_row.is_some();
         if has_replay {
             let row = trial_row.expect("checked");
-            let model = Model::new(&configuration.scenario)
-                .map_err(|reason| IoError::Scenario { path: dir.join("sweep.json"), reason })?;
+            let model = Model::new(&configuration.scenario);
             let table = CsvTable::read(&trajectory)?;
             let number = |k: usize| trials.number(row, trial_columns[k]);
             let header = ReplayHeader {
@@ -303,7 +303,7 @@ fn sweep_pages(dir: &Path) -> Result<Vec<(PathBuf, String)>, IoError> {
             let replay = Replay {
                 header,
                 scene: Some(Scene::of(&model, true)),
-                controller: ControllerSummary::of(&model),
+                controller: ControllerSummary::of(&configuration.scenario),
                 ticks: TickSeries::read(&table, RecordSource::Simulated, pulley_radius_m(&model))?,
             };
             pages.push((dir.join(&replay_name), replay_html(&replay)));

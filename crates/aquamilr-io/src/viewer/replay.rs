@@ -3,8 +3,8 @@
 //! draws (0.1 mm, 1e-4 rad, 0.01 deg, 0.01 N, 0.001 of stall, 1 ms).
 
 use aquamilr_control::JOINT_COUNT;
-use aquamilr_sim::scenario::SEGMENT_COUNT;
-use aquamilr_sim::{Model, SegmentHull, segment_hull};
+use aquamilr_control::SEGMENT_COUNT;
+use aquamilr_sim::{Model, SegmentHull, ValidScenario, segment_hull};
 use serde::Serialize;
 use serde_json::Value;
 
@@ -77,8 +77,8 @@ impl Scene {
     pub fn of(model: &Model, with_body: bool) -> Self {
         let segments = if with_body { SEGMENT_COUNT } else { 0 };
         Self {
-            region_m: model.scenario.lattice.region_m,
-            post_radius_m: model.post_radius_m(),
+            region_m: model.rules.region_m,
+            post_radius_m: model.post_radius_m,
             posts_m: model.posts_m.clone(),
             hulls: (0..segments).map(|k| segment_hull(model, k)).collect(),
             segment_length_m: (0..segments).map(|k| model.segments[k].length_m).collect(),
@@ -102,15 +102,15 @@ pub struct ControllerSummary {
 }
 
 impl ControllerSummary {
-    /// The constants of `model`'s controller.
-    pub fn of(model: &Model) -> Self {
-        let compliance = &model.scenario.compliance;
+    /// The constants of `scenario`'s controller.
+    pub fn of(scenario: &ValidScenario) -> Self {
+        let compliance = &scenario.compliance;
         Self {
             feedback: compliance.feedback,
-            base_g: model.controller.g,
+            base_g: scenario.controller().g,
             thresholds: compliance.thresholds.clone(),
             step: compliance.step,
-            amplitude_deg: model.scenario.gait.amplitude_deg,
+            amplitude_deg: scenario.gait.amplitude_deg,
         }
     }
 }

@@ -147,7 +147,11 @@ pub fn sweep_index_html(
         plan.configurations.len(),
         plan.definition.trials,
         plan.definition.seed,
-        if plan.varied_keys.is_empty() { "nothing".to_string() } else { plan.varied_keys.join(", ") },
+        if plan.varied_keys.is_empty() {
+            "nothing".to_string()
+        } else {
+            plan.varied_keys.iter().map(ToString::to_string).collect::<Vec<_>>().join(", ")
+        },
         sweep["trials_in_folder"],
         sweep["wall_time_s"].as_f64().map_or("?".to_string(), |s| format!("{s:.1}")),
     );

@@ -5,8 +5,9 @@
 
 use std::collections::BTreeMap;
 
-use aquamilr_sim::scenario::set_key;
-use aquamilr_sim::{Model, Scenario};
+use aquamilr_keys::Key;
+use aquamilr_sim::keys::key_info;
+use aquamilr_sim::{Scenario, ValidScenario};
 use serde::{Deserialize, Deserializer, Serialize};
 use serde_json::Value;
 
@@ -32,7 +33,7 @@ pub struct CalibrationDefinition {
     /// Simulated trials per configuration.
     pub trials: usize,
     /// The free parameters: dotted scenario key -> `[low, high]`.
-    pub free: BTreeMap<String, Vec<f64>>,
+    pub free: BTreeMap<Key, Vec<f64>>,
     /// What the model is fitted to (and checked against).
     pub targets: Vec<Target>,
     /// Targets kept out of the fit and only reported: paper claims by their `claim`, robot
@@ -79,7 +80,7 @@ pub struct PaperTarget {
     pub base: Option<String>,
     /// Overrides of the base, by dotted scenario key: the experiment's conditions.
     #[serde(default)]
-    pub set: BTreeMap<String, Value>,
+    pub set: BTreeMap<Key, Value>,
     /// What is measured.
     pub measure: Measure,
     /// The paper's number.
@@ -179,48 +180,22 @@ impl CalibrationDefinition {
     }
 }
 
-/// The scenario keys that are never free, by prefix, and why.
-const NEVER_FREE: [(&str, &str); 18] = [
-    ("compliance", "G and the controller are what the experiments vary, never fitted"),
-    (
-        "cable.lc_mm",
-        "the cable geometry is the lab code's, and with l0 it sets how far a G lets the joint go",
-    ),
-    (
-        "cable.lj_mm",
-        "the cable geometry is the lab code's, and with l0 it sets how far a G lets the joint go",
-    ),
-    ("servo.pulley_radius_mm", "the pulley is the lab code's, and it turns goal ticks into cable length"),
-    ("body.joint_range_deg", "the joints' range is the lab code's, and it bounds the commanded A"),
-    ("body.segment_length_m", "the body's length is the paper's"),
-    ("gait", "A, xi and omega are what the experiments vary, never fitted"),
-    ("trial", "the trial protocol is the paper's, not a physical unknown"),
-    ("control", "the control loop is the lab code's, not a physical unknown"),
-    ("sim", "the integrator's settings are numerics, not physics: calibrate a converged model"),
-    ("lattice.layout", "the lattice's geometry is the paper's"),
-    ("lattice.spacing_m", "the lattice's geometry is the paper's"),
-    ("lattice.post_diameter_m", "the lattice's geometry is the paper's"),
-    ("lattice.region_m", "the lattice's geometry is the paper's"),
-    ("lattice.posts", "the lattice's geometry is the paper's"),
-    ("lattice.min_gap_m", "the lattice's geometry is the paper's"),
-    ("lattice.seed", "the random lattice's draw is one fixed tank, not a physical unknown"),
-    ("name", "a name is not a physical quantity"),
-];
-
-/// Why `key` may never be free, if it may not.
-pub fn never_free(key: &str) -> Option<&'static str> {
-    NEVER_FREE.iter().find_map(|(prefix, why)| {
-        let matches = key == *prefix
-            || key.strip_prefix(prefix).is_some_and(|rest| rest.starts_with('.') || rest.starts_with('_'));
-        matches.then_some(*why)
-    })
+/// Why `key` may never be free, if it may not: the scenario's own declaration of the key
+/// (`x-never-free`, see `aquamilr_sim::keys`), or that it is not a single number.
+pub fn never_free(key: &Key) -> Option<String> {
+    let info = key_info(key)?;
+    match (&info.never_free, info.numeric) {
+        (Some(why), _) => Some(why.clone()),
+        (None, false) => Some(format!("{key} is not a number in the scenario")),
+        (None, true) => None,
+    }
 }
 
 /// A free parameter and its range.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct FreeParameter {
     /// The dotted scenario key.
-    pub key: String,
+    pub key: Key,
     /// Lower end of the range.
     pub low: f64,
     /// Upper end.
@@ -371,16 +346,6 @@ fn physics_of(mut document: Value) -> Value {
     document
 }
 
-/// The value at dotted `key` of a scenario document.
-fn value_at<'a>(document: &'a Value, key: &str) -> Option<&'a Value> {
-    key.split('.').try_fold(document, |node, part| node.get(part))
-}
-
-/// The number at dotted `key` of a scenario document.
-fn number_at(document: &Value, key: &str) -> Option<f64> {
-    value_at(document, key)?.as_f64()
-}
-
 impl Calibration {
     /// Validates `definition` with its resolved `inputs`: every free key, range and target,
     /// every configuration's scenario at both ends of every range.
@@ -413,15 +378,14 @@ impl Calibration {
                     format!("the range [{low}, {high}] is empty: low must be below high"),
                 ));
             }
-            let Some(start) = number_at(&base, key) else {
-                if value_at(&base, key).is_some() {
+            let Some(start) = key.number(&base) else {
+                if key.get(&base).is_some() {
                     return Err(definition_error(field, format!("{key} is not a number in the scenario")));
                 }
-                // Not in the scenario: its validation names the unknown key.
+                // Not in the scenario: its parse names the unknown key.
                 let mut probe = base.clone();
-                set_key(&mut probe, key, Value::from(low))
-                    .map_err(|e| definition_error(&field, e.to_string()))?;
-                Scenario::from_value(probe)
+                key.set(&mut probe, Value::from(low)).map_err(|e| definition_error(&field, e.to_string()))?;
+                Scenario::parse(probe)
                     .map_err(|e| definition_error(&field, format!("not a scenario key: {e}")))?;
                 return Err(definition_error(field, format!("{key} is not a number in the scenario")));
             };
@@ -441,15 +405,16 @@ impl Calibration {
             |label: String, document: Value, field: &str| -> Result<usize, SweepError> {
                 let mut document = physics_of(document);
                 for parameter in &free {
-                    set_key(&mut document, &parameter.key, Value::from(parameter.start))
+                    parameter
+                        .key
+                        .set(&mut document, Value::from(parameter.start))
                         .map_err(|e| definition_error(field, e.to_string()))?;
                 }
                 // The canonical form (every default filled in, numbers as the scenario holds them),
                 // so that `1` and `1.0` are one configuration.
                 let scenario =
                     Scenario::from_value(document).map_err(|e| definition_error(field, e.to_string()))?;
-                let document =
-                    physics_of(serde_json::to_value(&scenario).expect("a scenario always serializes"));
+                let document = physics_of(scenario.to_value());
                 if let Some(found) = configurations.iter().position(|c| c.document == document) {
                     return Ok(found);
                 }
@@ -508,7 +473,7 @@ impl Calibration {
                                 "is a free parameter: the calibration sets it, a target cannot",
                             ));
                         }
-                        set_key(&mut document, key, value.clone())
+                        key.set(&mut document, value.clone())
                             .map_err(|e| definition_error(&set_field, e.to_string()))?;
                     }
                     let label = label_of(paper);
@@ -602,10 +567,11 @@ impl Calibration {
             for end in [parameter.low, parameter.high] {
                 for configuration in &self.configurations {
                     let mut document = configuration.document.clone();
-                    set_key(&mut document, &parameter.key, Value::from(end))
+                    parameter
+                        .key
+                        .set(&mut document, Value::from(end))
                         .map_err(|e| definition_error(format!("free.{}", parameter.key), e.to_string()))?;
-                    let built = Scenario::from_value(document).and_then(|scenario| Model::new(&scenario));
-                    if let Err(error) = built {
+                    if let Err(error) = Scenario::from_value(document) {
                         return Err(definition_error(
                             format!("free.{}", parameter.key),
                             format!(
@@ -621,20 +587,24 @@ impl Calibration {
     }
 
     /// The free parameters' values at unit coordinates `units`, by key.
-    pub fn parameters_at(&self, units: &[f64]) -> BTreeMap<String, f64> {
+    pub fn parameters_at(&self, units: &[f64]) -> BTreeMap<Key, f64> {
         self.free.iter().zip(units).map(|(p, &u)| (p.key.clone(), p.at(u))).collect()
     }
 
     /// The start: every free parameter at the base scenario's value.
-    pub fn start(&self) -> BTreeMap<String, f64> {
+    pub fn start(&self) -> BTreeMap<Key, f64> {
         self.free.iter().map(|p| (p.key.clone(), p.start)).collect()
     }
 
     /// Configuration `index`'s scenario with the free parameters at `parameters`.
-    pub fn scenario(&self, index: usize, parameters: &BTreeMap<String, f64>) -> Result<Scenario, SweepError> {
+    pub fn scenario(
+        &self,
+        index: usize,
+        parameters: &BTreeMap<Key, f64>,
+    ) -> Result<ValidScenario, SweepError> {
         let mut document = self.configurations[index].document.clone();
         for (key, value) in parameters {
-            set_key(&mut document, key, Value::from(*value))
+            key.set(&mut document, Value::from(*value))
                 .map_err(|e| definition_error(format!("free.{key}"), e.to_string()))?;
         }
         Scenario::from_value(document).map_err(|error| SweepError::Configuration {
@@ -645,10 +615,10 @@ impl Calibration {
 
     /// The overlay of `parameters` as a partial scenario document (`{"fluid": {"drag_axial":
     /// 0.2}}`): a scenario file with every other key at its default, usable as a base.
-    pub fn overlay(parameters: &BTreeMap<String, f64>) -> Value {
+    pub fn overlay(parameters: &BTreeMap<Key, f64>) -> Value {
         let mut document = Value::Object(Default::default());
         for (key, value) in parameters {
-            set_key(&mut document, key, Value::from(*value)).expect("free keys are dotted scenario keys");
+            key.set(&mut document, Value::from(*value)).expect("free keys are dotted scenario keys");
         }
         document
     }
@@ -665,7 +635,7 @@ impl Target {
 }
 
 fn label_of(paper: &PaperTarget) -> String {
-    let keys: Vec<String> = paper.set.keys().cloned().collect();
+    let keys: Vec<Key> = paper.set.keys().cloned().collect();
     let values: Vec<Value> = paper.set.values().cloned().collect();
     let settings = crate::definition::describe(&keys, &values);
     match &paper.base {
@@ -715,7 +685,7 @@ mod tests {
         assert_eq!(calibration.terms.iter().map(|t| t.configuration).collect::<Vec<_>>(), [0, 0, 1]);
         assert_eq!(calibration.terms.iter().map(|t| t.held_out).collect::<Vec<_>>(), [false, false, true]);
         assert_eq!(calibration.free[0].start, 0.3);
-        assert_eq!(calibration.parameters_at(&[0.5])["lattice.friction"], 0.35);
+        assert_eq!(calibration.parameters_at(&[0.5])[&Key::parse("lattice.friction").unwrap()], 0.35);
         assert_eq!(Calibration::overlay(&calibration.start()), json!({"lattice": {"friction": 0.3}}));
     }
 
@@ -855,12 +825,14 @@ mod tests {
     }
 
     #[test]
-    fn never_free_matches_whole_key_parts() {
-        assert!(never_free("compliance.g").is_some());
-        assert!(never_free("lattice.seed").is_some());
-        assert!(never_free("lattice.posts_file").is_some());
-        assert!(never_free("lattice.friction").is_none());
-        assert!(never_free("lattice.perturbation_m").is_none());
-        assert!(never_free("servo.no_load_speed_rpm").is_none());
+    fn never_free_follows_the_scenario_declarations() {
+        let never = |text: &str| never_free(&Key::parse(text).unwrap());
+        assert!(never("compliance.g").is_some());
+        assert!(never("lattice.seed").is_some());
+        assert!(never("lattice.posts_file").is_some());
+        assert!(never("body.segment_mass_kg").unwrap().contains("not a number"));
+        assert!(never("lattice.friction").is_none());
+        assert!(never("lattice.perturbation_m").is_none());
+        assert!(never("servo.no_load_speed_rpm").is_none());
     }
 }

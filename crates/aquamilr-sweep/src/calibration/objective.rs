@@ -3,6 +3,8 @@
 //! numbers), each term evaluated, and the objective as the terms' mean squared normalised miss.
 
 use std::collections::BTreeMap;
+
+use aquamilr_keys::Key;
 use std::time::Instant;
 
 use aquamilr_sim::{Model, run_trial};
@@ -53,7 +55,7 @@ pub struct EvaluationRecord {
     /// Which terms it computed.
     pub stage: Stage,
     /// The free parameters' values.
-    pub parameters: BTreeMap<String, f64>,
+    pub parameters: BTreeMap<Key, f64>,
     /// The mean squared normalised miss of its terms (None: some term was not a number).
     pub objective: Option<f64>,
     /// Every term of the stage, in the calibration's order.
@@ -93,7 +95,7 @@ fn finite(value: f64) -> Option<f64> {
 /// stage or the number of threads, so differences between candidates are the parameters' only.
 pub fn evaluate(
     calibration: &Calibration,
-    parameters: &BTreeMap<String, f64>,
+    parameters: &BTreeMap<Key, f64>,
     stage: Stage,
     evaluation: usize,
     pool: &rayon::ThreadPool,
@@ -106,13 +108,7 @@ pub fn evaluate(
     needed.dedup();
     let models = needed
         .iter()
-        .map(|&c| {
-            let scenario = calibration.scenario(c, parameters)?;
-            Model::new(&scenario).map_err(|error| SweepError::Configuration {
-                configuration: calibration.configurations[c].label.clone(),
-                error,
-            })
-        })
+        .map(|&c| calibration.scenario(c, parameters).map(|scenario| Model::new(&scenario)))
         .collect::<Result<Vec<_>, _>>();
     // Each end of each range was checked at load; a point inside, or two free keys together,
     // can still be refused. That candidate is scored infinite, not a reason to stop: a rerun

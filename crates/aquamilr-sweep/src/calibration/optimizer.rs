@@ -7,6 +7,8 @@
 
 use std::collections::BTreeMap;
 
+use aquamilr_keys::Key;
+
 use cmaes::{CMAESOptions, DVector, ObjectiveFunction};
 
 use super::definition::Calibration;
@@ -79,7 +81,7 @@ struct Driver<'a, S: EvaluationSink> {
 impl<S: EvaluationSink> Driver<'_, S> {
     /// The objective at `parameters` (NaN, which stops the optimizer, once the budget is used
     /// or something failed).
-    fn objective_at(&mut self, parameters: BTreeMap<String, f64>) -> f64 {
+    fn objective_at(&mut self, parameters: BTreeMap<Key, f64>) -> f64 {
         let index = self.fit.len();
         if self.failure.is_some() {
             return f64::NAN;

@@ -2,7 +2,7 @@
 //! what its log says about the body, the terms that compare a group of them with simulated
 //! trials of the same scenario, and the outcome of a hardware run read from head tracking.
 
-use aquamilr_sim::{Outcome, Scenario};
+use aquamilr_sim::{Moment, Outcome, TrialRules};
 use serde::Serialize;
 use serde_json::Value;
 
@@ -39,16 +39,16 @@ pub struct TrackedHead {
     pub y_m: f64,
 }
 
-/// How a hardware run ended, read from its head track with the trial protocol of `scenario`
-/// (the rules the simulator applies): traversed when the head leaves the lattice region,
-/// jammed when it moved less than `trial.jam_distance_m` over the last
-/// `trial.jam_window_periods` gait periods; otherwise a motor failure if the run stopped on a
-/// servo's overload (`overload`), else a timeout. Returns the outcome and the start-to-end
-/// distance (m) and duration (s) up to the end, which is at most `trial.max_time_s` after the
-/// track's first sample.
+/// How a hardware run ended, read from its head track by the trial's rule book (`rules`, the
+/// simulator's own, [`TrialRules::decide`]), sample by sample: traversed when the head leaves
+/// the lattice region, jammed when it moved less than the jam distance over the jam window;
+/// at the track's last sample, a motor failure if the run stopped on a servo's overload
+/// (`overload`), else a timeout. Returns the outcome and the start-to-end distance (m) and
+/// duration (s) up to the end, which is at most the trial's time limit after the track's first
+/// sample.
 pub fn tracked_outcome(
     track: &[TrackedHead],
-    scenario: &Scenario,
+    rules: &TrialRules,
     overload: bool,
 ) -> Result<(Outcome, f64, f64), String> {
     let (Some(first), true) = (track.first(), track.len() >= 2) else {
@@ -58,29 +58,29 @@ pub fn tracked_outcome(
         return Err("the head track's t_s must increase from row to row".into());
     }
     // A video that runs on past the protocol's time limit: the trial ended there.
-    let within = track.iter().take_while(|s| s.t_s - first.t_s <= scenario.trial.max_time_s + 1e-9).count();
+    let within = track.iter().take_while(|s| s.t_s - first.t_s <= rules.max_time_s + 1e-9).count();
     let track = &track[..within.max(2)];
-    let [width, height] = scenario.lattice.region_m;
-    let window_s = scenario.trial.jam_window_periods / scenario.gait.temporal_freq_hz;
-    let end = |sample: &TrackedHead, outcome| {
-        let distance = (sample.x_m - first.x_m).hypot(sample.y_m - first.y_m);
-        (outcome, distance, sample.t_s - first.t_s)
-    };
+    let window_s = rules.jam_window_s;
+    let position = |sample: &TrackedHead| [sample.x_m, sample.y_m];
     for (j, sample) in track.iter().enumerate() {
-        if !(0.0..=width).contains(&sample.x_m) || !(0.0..=height).contains(&sample.y_m) {
-            return Ok(end(sample, Outcome::Traversed));
-        }
-        if sample.t_s - first.t_s >= window_s - 1e-9 {
-            let earlier = track[..j].iter().rev().find(|s| s.t_s <= sample.t_s - window_s + 1e-9);
-            if let Some(earlier) = earlier
-                && (sample.x_m - earlier.x_m).hypot(sample.y_m - earlier.y_m) < scenario.trial.jam_distance_m
-            {
-                return Ok(end(sample, Outcome::Jammed));
-            }
+        let t_s = sample.t_s - first.t_s;
+        let last = j + 1 == track.len();
+        let before = (t_s >= window_s - 1e-9)
+            .then(|| track[..j].iter().rev().find(|s| s.t_s <= sample.t_s - window_s + 1e-9))
+            .flatten();
+        let moment = Moment {
+            t_s,
+            head_m: position(sample),
+            head_window_before_m: before.map(position),
+            longest_stall_s: if last && overload { f64::INFINITY } else { 0.0 },
+            last,
+        };
+        if let Some(outcome) = rules.decide(&moment) {
+            let distance = (sample.x_m - first.x_m).hypot(sample.y_m - first.y_m);
+            return Ok((outcome, distance, t_s));
         }
     }
-    let last = track.last().expect("two samples");
-    Ok(end(last, if overload { Outcome::MotorFailure } else { Outcome::Timeout }))
+    unreachable!("the last sample always decides")
 }
 
 /// The 1-Wasserstein distance between the empirical distributions of `a` and `b` (the area
@@ -263,9 +263,9 @@ mod tests {
         assert!(wasserstein_1(&[], &[1.0]).is_nan());
     }
 
-    fn scenario() -> Scenario {
+    fn rules() -> TrialRules {
         // A 2 m x 2 m region, omega 0.05 Hz: the jam window is 2 periods = 40 s.
-        Scenario::from_value(serde_json::json!({})).unwrap()
+        TrialRules::of(&aquamilr_sim::Scenario::from_value(serde_json::json!({})).unwrap())
     }
 
     fn track(points: &[(f64, f64, f64)]) -> Vec<TrackedHead> {
@@ -274,12 +274,9 @@ mod tests {
 
     #[test]
     fn a_tracked_head_that_leaves_the_region_traversed() {
-        let (outcome, distance, duration) = tracked_outcome(
-            &track(&[(0.0, 1.0, 1.0), (10.0, 1.6, 1.0), (20.0, 2.1, 1.0)]),
-            &scenario(),
-            false,
-        )
-        .unwrap();
+        let (outcome, distance, duration) =
+            tracked_outcome(&track(&[(0.0, 1.0, 1.0), (10.0, 1.6, 1.0), (20.0, 2.1, 1.0)]), &rules(), false)
+                .unwrap();
         assert_eq!(outcome, Outcome::Traversed);
         assert!((distance - 1.1).abs() < 1e-12 && duration == 20.0);
     }
@@ -289,14 +286,14 @@ mod tests {
         // It moves 0.3 m in 20 s, then 0.05 m in the next 40 s: jammed at t = 60 s.
         let points =
             [(0.0, 1.0, 1.0), (20.0, 1.3, 1.0), (40.0, 1.32, 1.0), (60.0, 1.35, 1.0), (80.0, 1.9, 1.0)];
-        let (outcome, _, duration) = tracked_outcome(&track(&points), &scenario(), true).unwrap();
+        let (outcome, _, duration) = tracked_outcome(&track(&points), &rules(), true).unwrap();
         assert_eq!((outcome, duration), (Outcome::Jammed, 60.0));
         // The same run, moving all along, ended on an overload: a motor failure.
         let moving = [(0.0, 1.0, 1.0), (20.0, 1.2, 1.0), (40.0, 1.4, 1.0), (60.0, 1.6, 1.0)];
-        assert_eq!(tracked_outcome(&track(&moving), &scenario(), true).unwrap().0, Outcome::MotorFailure);
-        assert_eq!(tracked_outcome(&track(&moving), &scenario(), false).unwrap().0, Outcome::Timeout);
-        assert!(tracked_outcome(&track(&[(0.0, 1.0, 1.0)]), &scenario(), false).is_err());
-        assert!(tracked_outcome(&track(&[(1.0, 1.0, 1.0), (1.0, 1.0, 1.0)]), &scenario(), false).is_err());
+        assert_eq!(tracked_outcome(&track(&moving), &rules(), true).unwrap().0, Outcome::MotorFailure);
+        assert_eq!(tracked_outcome(&track(&moving), &rules(), false).unwrap().0, Outcome::Timeout);
+        assert!(tracked_outcome(&track(&[(0.0, 1.0, 1.0)]), &rules(), false).is_err());
+        assert!(tracked_outcome(&track(&[(1.0, 1.0, 1.0), (1.0, 1.0, 1.0)]), &rules(), false).is_err());
     }
 
     #[test]
@@ -306,7 +303,7 @@ mod tests {
         let mut points: Vec<(f64, f64, f64)> =
             (0..=24).map(|k| (10.0 * k as f64, 0.5 + 0.05 * k as f64, 1.0)).collect();
         points.extend((25..=40).map(|k| (10.0 * k as f64, 1.7, 1.0)));
-        let (outcome, distance, duration) = tracked_outcome(&track(&points), &scenario(), false).unwrap();
+        let (outcome, distance, duration) = tracked_outcome(&track(&points), &rules(), false).unwrap();
         assert_eq!((outcome, duration), (Outcome::Timeout, 240.0));
         assert!((distance - 1.2).abs() < 1e-9, "{distance}");
     }
