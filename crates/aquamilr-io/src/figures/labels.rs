@@ -7,26 +7,27 @@ use serde_json::Value;
 
 use super::sweep_manifest::Setting;
 
-/// The axis name of a dotted key, with its unit.
-pub fn axis_name(key: &str) -> String {
-    match key {
-        "compliance.g" => "G".into(),
-        "gait.spatial_freq" => "spatial frequency xi".into(),
-        "gait.amplitude_deg" => "amplitude A (deg)".into(),
-        "gait.temporal_freq_hz" => "temporal frequency omega (Hz)".into(),
-        "compliance.feedback" => "feedback controller".into(),
-        other => other.into(),
-    }
+/// What the scenario declares of the dotted key `key` (its symbol, quantity and unit), if it
+/// is one of its keys.
+fn info(key: &str) -> Option<&'static aquamilr_keys::KeyInfo> {
+    aquamilr_keys::Key::parse(key).ok().and_then(|key| aquamilr_sim::keys::key_info(&key))
 }
 
-/// The paper's symbol of a key and the unit written after a value ("" when unitless).
-fn symbol_and_unit(key: &str) -> (&str, &str) {
-    match key {
-        "compliance.g" => ("G", ""),
-        "gait.spatial_freq" => ("xi", ""),
-        "gait.amplitude_deg" => ("A", " deg"),
-        "gait.temporal_freq_hz" => ("omega", " Hz"),
-        other => (other, ""),
+/// The axis name of a dotted key, with its unit, as the key declares them (`spatial frequency
+/// xi`, `amplitude A (deg)`); the key itself when it declares no symbol or quantity.
+pub fn axis_name(key: &str) -> String {
+    info(key).map_or_else(|| key.to_string(), aquamilr_keys::KeyInfo::axis_name)
+}
+
+/// The paper's symbol of a key and the unit written after a value (" deg"; "" when unitless),
+/// as the key declares them; the key itself, without a unit, when it has no symbol.
+fn symbol_and_unit(key: &str) -> (String, String) {
+    match info(key) {
+        Some(info) if info.symbol.is_some() => {
+            let unit = if info.unit.is_empty() { String::new() } else { format!(" {}", info.unit) };
+            (info.symbol.clone().unwrap_or_default(), unit)
+        }
+        _ => (key.to_string(), String::new()),
     }
 }
 
@@ -53,15 +54,17 @@ pub fn value_text(value: &Value) -> String {
 
 /// One setting in words: `G = 0.25`, `A = 55 deg`, `feedback on`.
 pub fn setting_text(setting: &Setting) -> String {
-    if setting.key == "compliance.feedback" {
+    if info(&setting.key).is_some_and(|info| info.kind == "boolean") {
+        let name = axis_name(&setting.key);
+        let short = name.strip_suffix(" controller").unwrap_or(&name);
         return match setting.value {
-            Value::Bool(true) => "feedback on".into(),
-            Value::Bool(false) => "feedback off".into(),
-            ref other => format!("feedback = {}", value_text(other)),
+            Value::Bool(true) => format!("{short} on"),
+            Value::Bool(false) => format!("{short} off"),
+            ref other => format!("{short} = {}", value_text(other)),
         };
     }
     let (symbol, unit) = symbol_and_unit(&setting.key);
-    let unit = if setting.value.is_number() { unit } else { "" };
+    let unit = if setting.value.is_number() { unit.as_str() } else { "" };
     format!("{symbol} = {}{unit}", value_text(&setting.value))
 }
 
@@ -110,6 +113,14 @@ mod tests {
         assert_eq!(setting_text(&setting("compliance.feedback", json!(true))), "feedback on");
         assert_eq!(setting_text(&setting("compliance.g", json!([1, 0.5]))), "G = [1, 0.5]");
         assert_eq!(settings_text(&[], "all trials"), "all trials");
+        // Axis names come from the keys' own declarations; a key without any reads as itself.
+        assert_eq!(axis_name("gait.spatial_freq"), "spatial frequency xi");
+        assert_eq!(axis_name("gait.amplitude_deg"), "amplitude A (deg)");
+        assert_eq!(axis_name("gait.temporal_freq_hz"), "temporal frequency omega (Hz)");
+        assert_eq!(axis_name("compliance.g"), "G");
+        assert_eq!(axis_name("compliance.feedback"), "feedback controller");
+        assert_eq!(axis_name("lattice.friction"), "lattice.friction");
+        assert_eq!(setting_text(&setting("lattice.friction", json!(0.3))), "lattice.friction = 0.3");
     }
 
     #[test]
