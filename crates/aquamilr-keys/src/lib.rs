@@ -34,10 +34,12 @@ pub mod catalogue;
 pub mod check;
 pub mod error;
 pub mod key;
+pub mod markdown;
 pub mod range;
 
 pub use catalogue::{KeyInfo, catalogue, find, schema_of};
 pub use check::{check, check_value};
 pub use error::KeyError;
 pub use key::{Key, Part};
+pub use markdown::key_reference;
 pub use range::Range;
