@@ -2,6 +2,7 @@
 
 mod calibrate;
 mod hardware;
+mod keys;
 mod merge;
 mod plot;
 mod progress;
@@ -47,6 +48,8 @@ enum Command {
     Validate(validate::ValidateArgs),
     /// Write the replay pages of a trial folder, a sweep folder (index.html) or a robot log.
     View(view::ViewArgs),
+    /// List every scenario key (default, allowed values, doc); --markdown for docs/scenario-keys.md.
+    Keys(keys::KeysArgs),
 }
 
 /// An error the user caused (bad input): exit code 2. Anything else exits with 1.
@@ -74,6 +77,7 @@ fn main() -> ExitCode {
         Command::Hardware(args) => hardware::run(args),
         Command::Validate(args) => validate::run(args),
         Command::View(args) => view::run(args),
+        Command::Keys(args) => keys::run(args),
     };
     match outcome {
         Ok(()) => ExitCode::SUCCESS,
