@@ -61,7 +61,7 @@ fn main() {
         if only.as_ref().is_some_and(|o| !label.contains(o.as_str())) {
             continue;
         }
-        let plan = aquamilr_io::sweep_files::load_plan(&sweeps.join(file), Some(trials), None)
+        let plan = aquamilr_files::sweep_files::load_plan(&sweeps.join(file), Some(trials), None)
             .expect("the sweep file loads");
         let position =
             |key: &str| plan.varied_keys.iter().position(|k| k.to_string() == key).expect("a swept key");

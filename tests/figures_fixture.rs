@@ -286,7 +286,7 @@ impl Fixture {
 /// A trajectory of 20 s at 20 Hz: G starts at the configuration's base and, when feedback
 /// runs, each joint rises by 0.2 steps during its own bouts of contact.
 fn write_trajectory(path: &Path, configuration: &FixtureConfiguration, fixture: &Fixture) {
-    let header = aquamilr_io::trajectory::header();
+    let header = aquamilr_files::trajectory::header();
     let base = configuration
         .values
         .iter()

@@ -9,7 +9,7 @@ mod fixture;
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 
-use aquamilr_io::figures::plot_sweep;
+use aquamilr_report::figures::plot_sweep;
 use resvg::tiny_skia::Pixmap;
 use resvg::usvg::roxmltree;
 

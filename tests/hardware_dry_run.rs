@@ -66,8 +66,8 @@ fn a_dry_run_never_enables_torque_and_logs_every_tick() {
     }
 
     let (header, rows) = csv_rows(&dir.path().join("log/trajectory.csv"));
-    let mut expected = aquamilr_io::trajectory::header();
-    expected.extend(aquamilr_io::trajectory::ROBOT_COLUMNS.map(String::from));
+    let mut expected = aquamilr_files::trajectory::header();
+    expected.extend(aquamilr_files::trajectory::ROBOT_COLUMNS.map(String::from));
     assert_eq!(header, expected);
     assert_eq!(rows.len(), 20);
     let column = |name: &str| header.iter().position(|column| column == name).unwrap();

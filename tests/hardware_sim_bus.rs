@@ -35,7 +35,7 @@ use aquamilr_control::dynamixel::{
 };
 use aquamilr_control::{Clock, Sink, TickRecord};
 use aquamilr_control::{Controller, JOINT_COUNT, Side};
-use aquamilr_io::trajectory::{CsvSink, Layout};
+use aquamilr_files::trajectory::{CsvSink, Layout};
 use aquamilr_servo_bus::{PtyOptions, PtyServer, address, hardware_error};
 use aquamilr_sim::{Model, Scenario, run_trial};
 use aquamilr_sim_bus::{SimBridge, SimSnapshot, advance_settled};

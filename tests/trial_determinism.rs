@@ -2,7 +2,7 @@
 //! trajectory, byte for byte, whichever thread runs it and whatever runs beside it; another
 //! seed must give another trial.
 
-use aquamilr_io::trajectory;
+use aquamilr_files::trajectory;
 use aquamilr_sim::{Model, Scenario, run_trial};
 
 fn csv(model: &Model, seed: u64) -> Vec<u8> {

@@ -11,7 +11,7 @@
 use std::path::Path;
 use std::process::Command;
 
-use aquamilr_io::trajectory::{parse_post_forces, segment_column};
+use aquamilr_files::trajectory::{parse_post_forces, segment_column};
 use aquamilr_sim::{Model, Scenario, segment_hull};
 use serde_json::Value;
 

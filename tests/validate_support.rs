@@ -3,7 +3,7 @@
 
 use std::path::PathBuf;
 
-use aquamilr_io::{Override, load_scenario};
+use aquamilr_files::{Override, load_scenario};
 use aquamilr_sim::ValidScenario;
 
 /// A shipped scenario file.

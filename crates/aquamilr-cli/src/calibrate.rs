@@ -8,7 +8,8 @@ use std::sync::Mutex;
 use std::time::{Duration, Instant};
 
 use anyhow::Context;
-use aquamilr_io::calibration_files::{CalibrationJournal, load_calibration, write_outputs};
+use aquamilr_files::calibration_files::{CalibrationJournal, load_calibration};
+use aquamilr_report::calibration_outputs::write_outputs;
 use aquamilr_sweep::calibration::{EvaluationRecord, EvaluationSink, Stage, calibrate};
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};

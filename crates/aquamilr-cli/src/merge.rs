@@ -2,7 +2,7 @@
 
 use std::path::PathBuf;
 
-use aquamilr_io::sweep_files::{SweepCost, merge, recorded_cost, write_outputs};
+use aquamilr_files::sweep_files::{SweepCost, merge, recorded_cost, write_outputs};
 use clap::Args;
 
 use crate::UsageError;

@@ -15,7 +15,7 @@ pub struct PlotArgs {
 
 /// Draws the figures of `dir`; returns the files written.
 pub fn plot(dir: &Path) -> anyhow::Result<Vec<PathBuf>> {
-    Ok(aquamilr_io::figures::plot_sweep(dir).map_err(|e| UsageError(e.into()))?)
+    Ok(aquamilr_report::figures::plot_sweep(dir).map_err(|e| UsageError(e.into()))?)
 }
 
 /// Runs `aquamilr plot`.

@@ -11,13 +11,13 @@
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use aquamilr_io::body_table::sweep_body;
-use aquamilr_io::paper_report::{
+use aquamilr_files::body_table::sweep_body;
+use aquamilr_files::sweep_files::{DEFINITION, clear, fingerprint, is_stale, load_plan, read_journal};
+use aquamilr_keys::Key;
+use aquamilr_report::paper_report::{
     Calibrated, CommandedShape, ExperimentReport, ModelReport, PreviousClaims, RunCost, read_previous,
     report_markdown, write_previous, write_report,
 };
-use aquamilr_io::sweep_files::{DEFINITION, clear, fingerprint, is_stale, load_plan, read_journal};
-use aquamilr_keys::Key;
 use aquamilr_sweep::calibration::{CalibrationDefinition, Target};
 use aquamilr_sweep::claims::{self, ClaimCheck, Finished};
 use aquamilr_sweep::{Plan, describe};
@@ -94,7 +94,7 @@ fn fitted_experiments(calibration: &Path) -> anyhow::Result<Vec<String>> {
         return Ok(Vec::new());
     }
     // A calibration file that is there but cannot be read must not flag every claim held out.
-    let document = aquamilr_io::read_json(calibration)?;
+    let document = aquamilr_files::read_json(calibration)?;
     let definition = CalibrationDefinition::from_value(document)
         .map_err(|e| anyhow::anyhow!("{}: {e}", calibration.display()))?;
     let mut fitted: Vec<String> = definition
@@ -129,7 +129,7 @@ fn run_model(
         let folder = dir.join(name);
         if !is_stale(&folder).map_err(|e| UsageError(e.into()))? {
             let definition = folder.join(DEFINITION);
-            if definition.exists() && aquamilr_io::read_json(&definition)? != fingerprint(plan) {
+            if definition.exists() && aquamilr_files::read_json(&definition)? != fingerprint(plan) {
                 eprintln!(
                     "{name}: {} holds another definition (another calibrated model?): running it again",
                     folder.display()
@@ -138,7 +138,7 @@ fn run_model(
             }
             continue;
         }
-        let found = aquamilr_io::read_json(&folder.join(DEFINITION))
+        let found = aquamilr_files::read_json(&folder.join(DEFINITION))
             .ok()
             .and_then(|definition| definition["model_fingerprint"].as_str().map(String::from))
             .unwrap_or_else(|| "none".into());
@@ -194,7 +194,7 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<()> {
         .collect::<Result<Vec<_>, _>>()
         .map_err(|e| UsageError(e.into()))?;
     let calibrated = if args.calibrated.is_file() {
-        let document = aquamilr_io::read_json(&args.calibrated).map_err(|e| UsageError(e.into()))?;
+        let document = aquamilr_files::read_json(&args.calibrated).map_err(|e| UsageError(e.into()))?;
         let overlay: Vec<(Key, Value)> = Key::leaves(&document)
             .into_iter()
             .filter(|(key, _)| !matches!(key.section(), Some("name" | "description")))

@@ -3,11 +3,10 @@
 use std::path::PathBuf;
 
 use anyhow::Context;
-use aquamilr_io::viewer::{TRIAL_PAGE, replay_html, trial_replay};
-use aquamilr_io::{
-    CsvTable, Override, TrialFiles, TrialReport, load_scenario, summary_line, trajectory, trial_svg,
-};
+use aquamilr_files::{CsvTable, Override, TrialFiles, TrialReport, load_scenario, summary_line, trajectory};
+use aquamilr_report::trial_svg;
 use aquamilr_sim::{Model, TickRecord, run_trial};
+use aquamilr_viewer::{TRIAL_PAGE, replay_html, trial_replay};
 use clap::Args;
 
 use crate::UsageError;

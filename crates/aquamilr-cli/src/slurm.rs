@@ -5,9 +5,9 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use anyhow::Context;
-use aquamilr_io::slurm::SlurmJob;
-use aquamilr_io::sweep_files::load_plan;
-use aquamilr_io::write_atomically;
+use aquamilr_files::slurm::SlurmJob;
+use aquamilr_files::sweep_files::load_plan;
+use aquamilr_files::write_atomically;
 use clap::Args;
 
 use crate::UsageError;

@@ -7,7 +7,7 @@ use std::sync::Mutex;
 use std::time::Instant;
 
 use anyhow::Context;
-use aquamilr_io::sweep_files::{Journal, SweepCost, load_plan, recorded_cost, write_outputs};
+use aquamilr_files::sweep_files::{Journal, SweepCost, load_plan, recorded_cost, write_outputs};
 use aquamilr_sim::TickRecord;
 use aquamilr_sweep::{Plan, Shard, TrialRecord, TrialSink};
 use clap::Args;
@@ -93,7 +93,7 @@ struct JournalSink<'a> {
 }
 
 impl TrialSink for JournalSink<'_> {
-    type Error = aquamilr_io::IoError;
+    type Error = aquamilr_files::IoError;
 
     fn finished(&self, record: &TrialRecord, trajectory: Option<&[TickRecord]>) -> Result<bool, Self::Error> {
         self.journal.append(record, trajectory)?;

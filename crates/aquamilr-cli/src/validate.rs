@@ -8,7 +8,7 @@
 use std::path::PathBuf;
 
 use aquamilr_control::dynamixel::RobotConfig;
-use aquamilr_io::{Override, load_scenario};
+use aquamilr_files::{Override, load_scenario};
 use aquamilr_validate::{Baseline, Options, Validation, Verdict, validate};
 use clap::{Args, ValueEnum};
 

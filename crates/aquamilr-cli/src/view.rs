@@ -2,7 +2,8 @@
 
 use std::path::PathBuf;
 
-use aquamilr_io::IoError;
+use aquamilr_files::IoError;
+use aquamilr_viewer::ViewError;
 use clap::Args;
 
 use crate::UsageError;
@@ -22,8 +23,8 @@ pub struct ViewArgs {
 /// Runs `aquamilr view`.
 pub fn run(args: ViewArgs) -> anyhow::Result<()> {
     let written =
-        aquamilr_io::viewer::view_folder(&args.dir, args.track.as_deref()).map_err(|error| match error {
-            IoError::Write { .. } => anyhow::Error::new(error),
+        aquamilr_viewer::view_folder(&args.dir, args.track.as_deref()).map_err(|error| match error {
+            ViewError::Files(IoError::Write { .. }) => anyhow::Error::new(error),
             bad_input => anyhow::Error::new(UsageError(bad_input.into())),
         })?;
     match written.as_slice() {

@@ -7,7 +7,7 @@ use std::path::PathBuf;
 use anyhow::Context;
 use aquamilr_control::Side;
 use aquamilr_control::dynamixel::{RobotConfig, calibrate_bus, open_bus};
-use aquamilr_io::write_atomically;
+use aquamilr_files::write_atomically;
 use clap::Args;
 
 use super::robot_file::{self, backend_error};

@@ -8,7 +8,7 @@ use std::path::Path;
 
 use anyhow::Context;
 use aquamilr_control::{CablePair, JOINT_COUNT, Side, Sink, TickRecord};
-use aquamilr_io::trajectory::{CsvSink, Layout};
+use aquamilr_files::trajectory::{CsvSink, Layout};
 
 use super::stop::StopRequest;
 

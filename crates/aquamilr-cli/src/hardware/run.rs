@@ -10,7 +10,7 @@ use aquamilr_control::dynamixel::{
     DynamixelRobot, FaultCause, ReplyFault, ReplyTally, RobotConfig, RunReport, StartMode, run as run_loop,
 };
 use aquamilr_control::{Controller, LoopEnd};
-use aquamilr_io::{load_scenario, write_atomically};
+use aquamilr_files::{load_scenario, write_atomically};
 use aquamilr_sim::Scenario;
 use clap::Args;
 use serde_json::json;

@@ -8,7 +8,7 @@ use std::time::Duration;
 
 use anyhow::Context;
 use aquamilr_control::dynamixel::{RobotConfig, SERVO_COUNT};
-use aquamilr_io::load_scenario;
+use aquamilr_files::load_scenario;
 use aquamilr_servo_bus::{BusConfig, LineNoise, PtyOptions, PtyServer, ServeClock, VirtualBus};
 use aquamilr_sim::Model;
 use aquamilr_sim_bus::SimBridge;

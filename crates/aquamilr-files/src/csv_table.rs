@@ -1,0 +1,90 @@
+//! A CSV file of the sweep read whole, with columns found by name and cells read as numbers or
+//! as the JSON values of varied keys.
+
+use std::path::{Path, PathBuf};
+
+use serde_json::Value;
+
+use crate::error::IoError;
+use crate::sweep_manifest::Setting;
+
+/// A CSV file in memory.
+pub struct CsvTable {
+    /// The file, for messages.
+    pub path: PathBuf,
+    headers: Vec<String>,
+    rows: Vec<csv::StringRecord>,
+}
+
+/// The error of a file whose content is malformed.
+pub fn malformed(path: &Path, message: impl Into<String>) -> IoError {
+    IoError::Read {
+        path: path.to_path_buf(),
+        reason: std::io::Error::new(std::io::ErrorKind::InvalidData, message.into()),
+    }
+}
+
+impl CsvTable {
+    /// Reads the file at `path` (a header line, then records).
+    pub fn read(path: &Path) -> Result<Self, IoError> {
+        let bytes =
+            std::fs::read(path).map_err(|reason| IoError::Read { path: path.to_path_buf(), reason })?;
+        Self::from_bytes(path, &bytes)
+    }
+
+    /// Reads a file's content already in memory; `path` names it in messages.
+    pub fn from_bytes(path: &Path, bytes: &[u8]) -> Result<Self, IoError> {
+        let mut reader = csv::ReaderBuilder::new().trim(csv::Trim::All).from_reader(bytes);
+        let headers =
+            reader.headers().map_err(|e| malformed(path, e.to_string()))?.iter().map(String::from).collect();
+        let rows =
+            reader.records().collect::<Result<Vec<_>, _>>().map_err(|e| malformed(path, e.to_string()))?;
+        Ok(Self { path: path.to_path_buf(), headers, rows })
+    }
+
+    /// The number of records.
+    pub fn len(&self) -> usize {
+        self.rows.len()
+    }
+
+    /// Whether the file has no record.
+    pub fn is_empty(&self) -> bool {
+        self.rows.is_empty()
+    }
+
+    /// The position of column `name`, or an error naming the file and the column.
+    pub fn column(&self, name: &str) -> Result<usize, IoError> {
+        self.headers
+            .iter()
+            .position(|h| h == name)
+            .ok_or_else(|| malformed(&self.path, format!("no column {name} in the header")))
+    }
+
+    /// The positions of several columns.
+    pub fn columns(&self, names: &[String]) -> Result<Vec<usize>, IoError> {
+        names.iter().map(|name| self.column(name)).collect()
+    }
+
+    /// The raw text of a cell ("" when the record is short).
+    pub fn text(&self, row: usize, column: usize) -> &str {
+        self.rows[row].get(column).unwrap_or("")
+    }
+
+    /// A cell as a number; NaN when empty or not a number.
+    pub fn number(&self, row: usize, column: usize) -> f64 {
+        self.text(row, column).parse().unwrap_or(f64::NAN)
+    }
+
+    /// The varied keys' values of a record (each cell is JSON text; other text reads as a
+    /// string).
+    pub fn settings(&self, row: usize, keys: &[String], columns: &[usize]) -> Vec<Setting> {
+        keys.iter()
+            .zip(columns)
+            .map(|(key, &column)| {
+                let text = self.text(row, column);
+                let value = serde_json::from_str(text).unwrap_or_else(|_| Value::String(text.to_string()));
+                Setting { key: key.clone(), value }
+            })
+            .collect()
+    }
+}

@@ -1,0 +1,36 @@
+//! AquaMILR's file formats and journals: a scenario file with its `--set` overrides and posts
+//! file; the files a trial, a sweep, a calibration and a robot run write, each written and read
+//! back through the same types; CSV tables read by column name; JSON-lines journals that a kill
+//! never tears.
+//!
+//! It holds no physics and draws nothing: `aquamilr-sim` and `aquamilr-sweep` produce typed
+//! records, this crate writes and reads them (`aquamilr-report` draws figures and reports,
+//! `aquamilr-viewer` the replay pages). Files are written through a temporary name and a
+//! rename, so an interrupted run leaves no half-written file behind.
+//!
+//! ```
+//! use aquamilr_files::{Override, trajectory};
+//!
+//! let set = Override::parse("gait.amplitude_deg=40").unwrap();
+//! let mut document = serde_json::json!({});
+//! set.apply(&mut document).unwrap();
+//! assert_eq!(document["gait"]["amplitude_deg"], 40);
+//! assert_eq!(trajectory::header()[0], "t_s");
+//! ```
+
+pub mod body_table;
+pub mod calibration_files;
+pub mod csv_table;
+pub mod error;
+pub mod jsonl;
+pub mod scenario_file;
+pub mod slurm;
+pub mod sweep_files;
+pub mod sweep_manifest;
+pub mod trajectory;
+pub mod trial_output;
+
+pub use csv_table::CsvTable;
+pub use error::IoError;
+pub use scenario_file::{LoadedScenario, Override, load_scenario, read_json, read_posts};
+pub use trial_output::{TrialFiles, TrialReport, summary_line, write_atomically};

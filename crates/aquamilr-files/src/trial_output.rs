@@ -1,0 +1,121 @@
+//! The files of `aquamilr run`: `trial.json`, `trajectory.csv`, `trial.svg` and `trial.html`,
+//! written so that a reader never sees a half-written file.
+
+use std::path::{Path, PathBuf};
+
+use aquamilr_sim::{Outcome, Pose2, Scenario, TrialResult};
+use serde::Serialize;
+
+use crate::error::IoError;
+
+/// The content of `trial.json`.
+#[derive(Clone, Debug, Serialize)]
+pub struct TrialReport<'a> {
+    /// The scenario's name.
+    pub scenario_name: &'a str,
+    /// The trial seed.
+    pub seed: u64,
+    /// How the trial ended.
+    pub outcome: Outcome,
+    /// Start-to-end distance of the head, m.
+    pub distance_m: f64,
+    /// Duration, s.
+    pub duration_s: f64,
+    /// Distance / duration, m/s.
+    pub mean_speed_m_s: f64,
+    /// Head pose at the start.
+    pub start: Pose2,
+    /// Head pose at the end.
+    pub end: Pose2,
+    /// Physics steps taken.
+    pub steps: u64,
+    /// The aquamilr version that produced it.
+    pub aquamilr_version: &'a str,
+    /// The fully resolved scenario.
+    pub scenario: &'a Scenario,
+}
+
+impl<'a> TrialReport<'a> {
+    /// The report of `result` for `scenario`.
+    pub fn new(scenario: &'a Scenario, result: &TrialResult) -> Self {
+        Self {
+            scenario_name: &scenario.name,
+            seed: result.seed,
+            outcome: result.outcome,
+            distance_m: result.distance_m,
+            duration_s: result.duration_s,
+            mean_speed_m_s: result.mean_speed_m_s,
+            start: result.start,
+            end: result.end,
+            steps: result.steps,
+            aquamilr_version: env!("CARGO_PKG_VERSION"),
+            scenario,
+        }
+    }
+
+    /// Pretty JSON with a final newline.
+    pub fn to_json(&self) -> String {
+        let mut text = serde_json::to_string_pretty(self).expect("a report always serializes");
+        text.push('\n');
+        text
+    }
+}
+
+/// Writes `bytes` to `path` through a temporary file in the same folder and a rename, so the
+/// file is either absent, old, or complete.
+pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), IoError> {
+    let write_error = |reason| IoError::Write { path: path.to_path_buf(), reason };
+    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    let temporary = path.with_file_name(format!(".{name}.partial-{}", std::process::id()));
+    std::fs::write(&temporary, bytes).map_err(write_error)?;
+    std::fs::rename(&temporary, path).map_err(|reason| {
+        let _ = std::fs::remove_file(&temporary);
+        write_error(reason)
+    })
+}
+
+/// Everything `aquamilr run` writes, in memory until [`TrialFiles::write`].
+pub struct TrialFiles {
+    /// `trial.json`.
+    pub report_json: String,
+    /// `trajectory.csv`.
+    pub trajectory_csv: Vec<u8>,
+    /// `trial.svg`.
+    pub picture_svg: String,
+    /// `trial.html`, the replay.
+    pub replay_html: String,
+}
+
+impl TrialFiles {
+    /// Creates `dir` if needed and writes the four files into it, each atomically; returns
+    /// their paths.
+    pub fn write(&self, dir: &Path) -> Result<Vec<PathBuf>, IoError> {
+        std::fs::create_dir_all(dir).map_err(|reason| IoError::Write { path: dir.to_path_buf(), reason })?;
+        let files = [
+            ("trajectory.csv", self.trajectory_csv.as_slice()),
+            ("trial.svg", self.picture_svg.as_bytes()),
+            ("trial.html", self.replay_html.as_bytes()),
+            ("trial.json", self.report_json.as_bytes()),
+        ];
+        let mut written = Vec::new();
+        for (name, bytes) in files {
+            let path = dir.join(name);
+            write_atomically(&path, bytes)?;
+            written.push(path);
+        }
+        Ok(written)
+    }
+}
+
+/// The one-line summary printed by `aquamilr run`.
+pub fn summary_line(scenario: &Scenario, result: &TrialResult) -> String {
+    format!(
+        "{} seed {}: {} after {:.2} m in {:.1} s ({:.4} m/s)",
+        scenario.name,
+        result.seed,
+        result.outcome.name(),
+        result.distance_m,
+        result.duration_s,
+        result.mean_speed_m_s
+    )
+}

@@ -1,0 +1,21 @@
+//! The report crate's one error type.
+
+use std::path::PathBuf;
+
+use aquamilr_files::IoError;
+
+/// Why a figure or a report could not be made.
+#[derive(Debug, thiserror::Error)]
+pub enum ReportError {
+    /// A figure could not be drawn.
+    #[error("cannot draw {path}: {message}")]
+    Draw {
+        /// The file.
+        path: PathBuf,
+        /// The drawing backend's error.
+        message: String,
+    },
+    /// A file it reads or writes.
+    #[error(transparent)]
+    Files(#[from] IoError),
+}
