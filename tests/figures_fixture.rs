@@ -122,24 +122,57 @@ impl Fixture {
     /// Writes the folder into `dir`.
     pub fn write(&self, dir: &Path) {
         std::fs::create_dir_all(dir.join("trajectories")).unwrap();
-        let sweep = json!({
-            "name": self.name,
-            "definition": {"name": self.name},
-            "base_scenario": {
-                "name": "regular_lattice",
-                "gait": {"amplitude_deg": 55.0, "spatial_freq": 0.6, "temporal_freq_hz": 0.05},
-                "compliance": {"g": 1.0, "feedback": self.base_feedback, "step": 0.2}
+        // The sweep.json the runner writes (through its own type), for this synthetic sweep.
+        let grid: serde_json::Map<String, Value> = self
+            .varied_keys
+            .iter()
+            .map(|key| {
+                let values: Vec<Value> = self
+                    .configurations
+                    .iter()
+                    .map(|c| c.values.iter().find(|(k, _)| k == key).unwrap().1.clone())
+                    .collect();
+                (key.to_string(), Value::Array(values))
+            })
+            .collect();
+        let trials = self.configurations.first().map_or(0, |c| c.trials.len());
+        let definition: aquamilr_sweep::SweepDefinition = serde_json::from_value(json!({
+            "name": self.name, "base": "regular_lattice.json", "trials": trials, "seed": 7, "grid": grid
+        }))
+        .unwrap();
+        let mut base = aquamilr_sim::Scenario { name: "regular_lattice".into(), ..Default::default() };
+        base.compliance.feedback = self.base_feedback;
+        let sweep = aquamilr_files::sweep_files::SweepFile {
+            aquamilr_version: "0.1.0".into(),
+            base_scenario: base,
+            configurations: self
+                .configurations
+                .iter()
+                .enumerate()
+                .map(|(index, c)| aquamilr_files::sweep_files::ConfigurationValues {
+                    index,
+                    values: self
+                        .varied_keys
+                        .iter()
+                        .map(|key| c.values.iter().find(|(k, _)| k == key).unwrap().1.clone())
+                        .collect(),
+                })
+                .collect(),
+            cost: aquamilr_files::sweep_files::SweepCost {
+                trials_run: 0,
+                wall_time_s: 1.5,
+                simulated_s: 0.0,
+                jobs: 1,
             },
-            "varied_keys": self.varied_keys,
-            "configurations": self.configurations.iter().enumerate().map(|(index, c)| json!({
-                "index": index,
-                "values": self.varied_keys.iter().map(|key| c.values.iter().find(|(k, _)| k == key).unwrap().1.clone()).collect::<Vec<_>>()
-            })).collect::<Vec<_>>(),
-            "trials": self.configurations.first().map_or(0, |c| c.trials.len()),
-            "seed": 7,
-            "aquamilr_version": "0.1.0",
-            "wall_time_s": 1.5
-        });
+            definition,
+            model_fingerprint: aquamilr_sim::MODEL_FINGERPRINT.into(),
+            name: self.name.into(),
+            seed: 7,
+            shard: None,
+            trials,
+            trials_in_folder: trials * self.configurations.len(),
+            varied_keys: self.varied_keys.iter().map(|key| key.parse().unwrap()).collect(),
+        };
         std::fs::write(dir.join("sweep.json"), serde_json::to_string_pretty(&sweep).unwrap()).unwrap();
         self.write_trials(dir);
         self.write_summary(dir);

@@ -15,9 +15,17 @@ use sweep_support::aquamilr;
 /// `aquamilr reproduce` of the shipped sweeps, one trial per configuration, into `dir/paper`,
 /// with the calibrated model `dir/calibrated.json` from the calibration file `calibration`.
 fn reproduce(dir: &Path, calibration: &str) -> Output {
+    reproduce_with(dir, calibration, &[])
+}
+
+/// As [`reproduce`], with `extra` arguments.
+fn reproduce_with(dir: &Path, calibration: &str, extra: &[&str]) -> Output {
     let sweeps = format!("{}/../../scenarios/sweeps", env!("CARGO_MANIFEST_DIR"));
     let args = ["reproduce", "--trials", "1", "--jobs", "2", "--sweeps", &sweeps, "--out", "paper"];
-    aquamilr(&[&args[..], &["--calibrated", "calibrated.json", "--calibration", calibration]].concat(), dir)
+    aquamilr(
+        &[&args[..], &["--calibrated", "calibrated.json", "--calibration", calibration], extra].concat(),
+        dir,
+    )
 }
 
 #[test]
@@ -50,7 +58,7 @@ fn both_models_are_reported_and_a_new_overlay_reruns_only_the_calibrated_model()
     assert!(definition.contains("\"lattice.friction\": 0.2"), "{definition}");
 
     std::fs::write(dir.path().join("calibrated.json"), r#"{"lattice": {"friction": 0.25}}"#).unwrap();
-    let second = reproduce(dir.path(), &calibration);
+    let second = reproduce_with(dir.path(), &calibration, &["--reuse"]);
     assert!(second.status.success(), "{}", String::from_utf8_lossy(&second.stderr));
     assert!(
         String::from_utf8_lossy(&second.stdout).contains("29 trials run"),
@@ -58,6 +66,14 @@ fn both_models_are_reported_and_a_new_overlay_reruns_only_the_calibrated_model()
         String::from_utf8_lossy(&second.stdout)
     );
     assert!(String::from_utf8_lossy(&second.stderr).contains("another definition"));
+    // The default model's trials were reused; the calibrated ones are of another plan, so
+    // there is nothing to compare them with (not 29 differences).
+    assert!(
+        String::from_utf8_lossy(&second.stdout)
+            .contains("identical: 0 trials (29 run with nothing before them"),
+        "{}",
+        String::from_utf8_lossy(&second.stdout)
+    );
 }
 
 /// A calibration file that is there but broken is refused before any trial runs: read as no

@@ -3,7 +3,7 @@
 use std::path::PathBuf;
 
 use anyhow::Context;
-use aquamilr_files::{CsvTable, Override, TrialFiles, TrialReport, load_scenario, summary_line, trajectory};
+use aquamilr_files::{CsvTable, Override, TrialFile, TrialFiles, load_scenario, summary_line, trajectory};
 use aquamilr_report::trial_svg;
 use aquamilr_sim::{Model, TickRecord, run_trial};
 use aquamilr_viewer::{TRIAL_PAGE, replay_html, trial_replay};
@@ -48,12 +48,11 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
     let out = args.out.unwrap_or_else(|| {
         PathBuf::from("results/runs").join(format!("{}-seed{}", loaded.scenario.name, args.seed))
     });
-    let report = TrialReport::new(&loaded.scenario, &result);
+    let report = TrialFile::new(&loaded.scenario, &result);
     let trajectory_csv = trajectory::to_csv(&ticks);
     // The replay reads the CSV just written, exactly as `aquamilr view` reads it from disk.
     let table = CsvTable::from_bytes(&out.join("trajectory.csv"), &trajectory_csv)?;
-    let report_value = serde_json::to_value(&report)?;
-    let replay = trial_replay(&report_value, &out.join("trial.json"), &table)
+    let replay = trial_replay(&report, &out.join("trial.json"), &table)
         .with_context(|| format!("drawing {}", out.join(TRIAL_PAGE).display()))?;
     let files = TrialFiles {
         report_json: report.to_json(),

@@ -7,7 +7,7 @@
 
 use std::convert::Infallible;
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::actuator::CableGoals;
 use crate::cable::CablePair;
@@ -15,7 +15,8 @@ use crate::gait::{JOINT_COUNT, SEGMENT_COUNT};
 
 /// A planar pose: position and heading (the direction the segment's head end points,
 /// counter-clockwise from +x).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Pose2 {
     /// x, m.
     pub x_m: f64,

@@ -6,20 +6,21 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-use aquamilr_sim::{Outcome, Scenario};
 use aquamilr_sweep::calibration::{
-    Calibration, CalibrationDefinition, CalibrationInputs, CalibrationRun, EvaluationRecord, RobotTrial,
-    ShapeStats, TrackedHead, tracked_outcome,
+    Calibration, CalibrationDefinition, CalibrationInputs, CalibrationRun, EvaluationRecord, FreeParameter,
+    RobotTrial, ShapeStats, TargetConfiguration, Term, TrackedHead, tracked_outcome,
 };
+use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
 use crate::CsvTable;
 use crate::body_table::{table_shape, table_shape_until};
 use crate::error::IoError;
 use crate::jsonl::JsonLines;
+use crate::run_file::RunFile;
 use crate::scenario_file::{load_scenario, read_json};
-use crate::sweep_files::{check_model, first_difference};
-use crate::trial_output::write_atomically;
+use crate::sweep_files::{check_model, difference, folder_fingerprint};
+use crate::trial_output::{TrialFile, read_typed, write_atomically};
 
 /// The journal of finished evaluations in a calibration folder.
 pub const JOURNAL: &str = "journal.jsonl";
@@ -96,58 +97,35 @@ fn label(folder: &Path) -> String {
     folder.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default()
 }
 
-fn resolved_scenario(path: &Path, document: &Value) -> Result<Value, IoError> {
-    let scenario = Scenario::from_value(document.clone())
-        .map_err(|reason| IoError::Scenario { path: path.to_path_buf(), reason })?;
-    Ok(serde_json::to_value(&scenario).expect("a scenario always serializes"))
-}
-
 fn read_simulated_trial(folder: &Path) -> Result<RobotTrial, IoError> {
     let path = folder.join("trial.json");
-    let report = read_json(&path)?;
-    let number = |key: &str| {
-        report[key].as_f64().ok_or_else(|| invalid(&path, format!("{key}: missing or not a number")))
-    };
-    let outcome = report["outcome"].as_str().and_then(Outcome::from_name).ok_or_else(|| {
-        invalid(
-            &path,
-            format!("outcome: {} is not one of traversed, jammed, motor_failure, timeout", report["outcome"]),
-        )
-    })?;
+    let report = TrialFile::read(&path)?;
     Ok(RobotTrial {
         label: label(folder),
-        scenario: resolved_scenario(&path, &report["scenario"])?,
-        outcome,
-        distance_m: number("distance_m")?,
-        duration_s: number("duration_s")?,
-        mean_speed_m_s: number("mean_speed_m_s")?,
+        scenario: report.valid_scenario(&path)?.to_value(),
+        outcome: report.outcome,
+        distance_m: report.distance_m,
+        duration_s: report.duration_s,
+        mean_speed_m_s: report.mean_speed_m_s,
         shape: trajectory_shape(&folder.join("trajectory.csv"))?,
     })
 }
 
 fn read_hardware_trial(folder: &Path) -> Result<RobotTrial, IoError> {
     let path = folder.join("run.json");
-    let run = read_json(&path)?;
-    let mut document = resolved_scenario(&path, &run["scenario"])?;
-    let mut scenario = Scenario::from_value(document.clone()).expect("just validated");
-    let faulted = run["outcome"]["kind"] == "faulted";
-    let overload = faulted && run["outcome"]["cause"].as_str().is_some_and(|c| c.contains("overload"));
+    let run = RunFile::read(&path)?;
+    let mut scenario = run.valid_scenario(&path)?;
+    let overload = run.outcome.overload();
     // A run cut short (`--duration`, stopped by hand at a tick, or a fault of the bus or the
     // host) is simulated for as long as it ran: a timeout then means the same for the robot and
     // the simulator. An overload is an outcome, a motor failure: those trials run the protocol.
-    let ran_s = match run["outcome"]["kind"].as_str() {
-        Some("stopped" | "log_failed") => {
-            run["ticks_run"].as_f64().map(|ticks| ticks / scenario.control.rate_hz)
-        }
-        Some("faulted") if !overload => run["outcome"]["t_s"].as_f64(),
-        _ => run["duration_s"].as_f64(),
-    };
-    if let Some(ran_s) = ran_s.filter(|&s| s > 0.0 && s < scenario.trial.max_time_s) {
+    let ran_s = run.outcome.cut_at_s(run.ticks_run, scenario.control.rate_hz).unwrap_or(run.duration_s);
+    if ran_s > 0.0 && ran_s < scenario.trial.max_time_s {
         let mut shorter = scenario.into_scenario();
         shorter.trial.max_time_s = ran_s;
         scenario = shorter.validate().map_err(|reason| IoError::Scenario { path: path.clone(), reason })?;
-        document = scenario.to_value();
     }
+    let document = scenario.to_value();
     let track_path = folder.join(HEAD_TRACKING);
     if !track_path.is_file() {
         return Err(invalid(
@@ -198,19 +176,44 @@ pub fn read_head_track(path: &Path) -> Result<Vec<TrackedHead>, IoError> {
         .collect()
 }
 
-/// What identifies a calibration: its file, the resolved scenarios and robot trials, the free
-/// ranges, the terms, the model fingerprint and the version.
-pub fn identity(calibration: &Calibration) -> Value {
-    serde_json::json!({
-        "model_fingerprint": aquamilr_sim::MODEL_FINGERPRINT,
-        "aquamilr_version": env!("CARGO_PKG_VERSION"),
-        "definition": calibration.definition,
-        "base_scenario": calibration.base,
-        "free": calibration.free,
-        "configurations": calibration.configurations,
-        "terms": calibration.terms,
-        "robot_trials": calibration.robot_trials,
-    })
+/// A calibration folder's `definition.json`: what identifies a calibration (its file, the
+/// resolved scenarios and robot trials, the free ranges, the terms, the model fingerprint and
+/// the version), fields in the file's order.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CalibrationIdentity {
+    /// The aquamilr version that made it.
+    pub aquamilr_version: String,
+    /// The base scenario document.
+    pub base_scenario: Value,
+    /// Every scenario the targets need.
+    pub configurations: Vec<TargetConfiguration>,
+    /// The calibration file.
+    pub definition: CalibrationDefinition,
+    /// The free parameters.
+    pub free: Vec<FreeParameter>,
+    /// The model that runs its trials.
+    pub model_fingerprint: String,
+    /// The robot trials, by folder.
+    pub robot_trials: BTreeMap<String, Vec<RobotTrial>>,
+    /// Every term.
+    pub terms: Vec<Term>,
+}
+
+impl CalibrationIdentity {
+    /// The identity of `calibration` under this build's model.
+    pub fn of(calibration: &Calibration) -> Self {
+        Self {
+            aquamilr_version: env!("CARGO_PKG_VERSION").to_string(),
+            base_scenario: calibration.base.clone(),
+            configurations: calibration.configurations.clone(),
+            definition: calibration.definition.clone(),
+            free: calibration.free.clone(),
+            model_fingerprint: aquamilr_sim::MODEL_FINGERPRINT.to_string(),
+            robot_trials: calibration.robot_trials.clone(),
+            terms: calibration.terms.clone(),
+        }
+    }
 }
 
 /// The journal of a calibration folder, open for appending.
@@ -224,17 +227,17 @@ impl CalibrationJournal {
     /// with the evaluations already finished.
     pub fn open(dir: &Path, calibration: &Calibration) -> Result<(Self, Vec<EvaluationRecord>), IoError> {
         std::fs::create_dir_all(dir).map_err(|reason| IoError::Write { path: dir.to_path_buf(), reason })?;
-        let wanted = identity(calibration);
+        let wanted = CalibrationIdentity::of(calibration);
         let definition_path = dir.join(DEFINITION);
         if definition_path.exists() {
-            let found = read_json(&definition_path)?;
-            check_model(dir, &found)?;
+            check_model(dir, &folder_fingerprint(dir)?)?;
+            let found: CalibrationIdentity = read_typed(&definition_path)?;
             if found != wanted {
                 return Err(invalid(
                     dir,
                     format!(
                         "this folder holds a different calibration ({}); results are never mixed: use another --out or delete the folder",
-                        first_difference(&found, &wanted, "")
+                        difference(&found, &wanted)
                     ),
                 ));
             }
@@ -297,6 +300,8 @@ pub fn history_csv(calibration: &Calibration, run: &CalibrationRun) -> Vec<u8> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::run_file::{ReplySummary, RunEnd, RunMode, RunReplies};
+    use aquamilr_sim::{Outcome, Scenario};
 
     /// The head's track: `(t_s, head_x_m)` at y = 1 m.
     fn write_track(dir: &Path, samples: impl Iterator<Item = (f64, f64)>) {
@@ -316,14 +321,24 @@ mod tests {
 
     /// A hardware-run folder: `run.json` with `outcome` and the planned `duration_s`, a head
     /// track that stays in the region and moves for 8 s, and a one-tick log.
-    fn hardware_run(dir: &Path, outcome: Value, duration_s: f64, ticks_run: u64) {
-        let scenario = Scenario::from_value(serde_json::json!({})).expect("the defaults are valid");
-        let run = serde_json::json!({
-            "mode": "live", "outcome": outcome, "duration_s": duration_s, "ticks_run": ticks_run,
-            "scenario": serde_json::to_value(&scenario).unwrap(),
-        });
+    fn hardware_run(dir: &Path, outcome: RunEnd, duration_s: f64, ticks_run: u64) {
+        let replies =
+            || ReplySummary { intact: 0, corrupt: 0, no_reply: 0, corrupt_fraction: 0.0, servos: vec![] };
+        let run = RunFile {
+            aquamilr_version: "test".into(),
+            duration_s,
+            mode: RunMode::Live,
+            outcome,
+            overruns: vec![],
+            replies: RunReplies { start_up: replies(), run: replies() },
+            robot: aquamilr_control::dynamixel::RobotConfig::default(),
+            scenario: Scenario::default(),
+            ticks_run,
+            torque_confirmed_off: vec![],
+            torque_unconfirmed: vec![],
+        };
         std::fs::create_dir_all(dir).unwrap();
-        std::fs::write(dir.join("run.json"), run.to_string()).unwrap();
+        std::fs::write(dir.join("run.json"), run.to_json()).unwrap();
         write_track(dir, (0..=80).map(|k| (k as f64 * 0.1, 0.6 + 0.002 * k as f64)));
         write_log(dir, 1);
     }
@@ -333,7 +348,7 @@ mod tests {
         // The head leaves the region at 4 s; the log runs to 20 s.
         let dir = tempfile::tempdir().unwrap();
         let folder = dir.path().join("run");
-        hardware_run(&folder, serde_json::json!({"kind": "completed"}), 20.0, 400);
+        hardware_run(&folder, RunEnd::Completed, 20.0, 400);
         write_track(&folder, (0..=20).map(|k| (k as f64, 1.0 + 0.3 * k as f64)));
         write_log(&folder, 401);
         let trial = &read_robot_trials(dir.path()).unwrap()[0];
@@ -349,18 +364,24 @@ mod tests {
     fn a_run_cut_short_is_simulated_for_as_long_as_it_ran() {
         let dir = tempfile::tempdir().unwrap();
         let root = dir.path();
-        hardware_run(&root.join("a-duration"), serde_json::json!({"kind": "completed"}), 8.0, 160);
+        hardware_run(&root.join("a-duration"), RunEnd::Completed, 8.0, 160);
+        hardware_run(&root.join("b-stopped"), RunEnd::Stopped { tick: 100 }, 240.0, 100);
+        let fault = |cause: &str, overload| RunEnd::Faulted {
+            tick: 70,
+            t_s: 3.5,
+            cause: cause.into(),
+            overload,
+            reason: None,
+        };
         hardware_run(
-            &root.join("b-stopped"),
-            serde_json::json!({"kind": "stopped", "tick": 100}),
+            &root.join("c-bus-fault"),
+            fault("servos [5] missed 10 consecutive reads", false),
             240.0,
-            100,
+            70,
         );
-        let bus = serde_json::json!({"kind": "faulted", "t_s": 3.5, "cause": "servos [5] missed 10 consecutive reads"});
-        hardware_run(&root.join("c-bus-fault"), bus, 240.0, 70);
-        let overload = serde_json::json!({"kind": "faulted", "t_s": 3.5, "cause": "hardware error on servo 9: overload (0x20)"});
-        hardware_run(&root.join("d-overload"), overload, 240.0, 70);
-        hardware_run(&root.join("e-whole"), serde_json::json!({"kind": "completed"}), 240.0, 4800);
+        // The overload is the typed flag, whatever the cause's words say.
+        hardware_run(&root.join("d-overload"), fault("hardware error on servo 9", true), 240.0, 70);
+        hardware_run(&root.join("e-whole"), RunEnd::Completed, 240.0, 4800);
         let trials = read_robot_trials(root).unwrap();
         let lengths: Vec<f64> = trials.iter().map(max_time_s).collect();
         // --duration 8; stopped at tick 100 of a 20 Hz loop; a bus fault at 3.5 s; an overload

@@ -94,4 +94,12 @@ pub enum IoError {
         /// What is wrong.
         message: String,
     },
+    /// A file that is valid JSON but not what it should hold (the field is in the message).
+    #[error("{path}: {message}")]
+    Format {
+        /// The file.
+        path: PathBuf,
+        /// The field and what is wrong with it.
+        message: String,
+    },
 }

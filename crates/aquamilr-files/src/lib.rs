@@ -23,6 +23,7 @@ pub mod calibration_files;
 pub mod csv_table;
 pub mod error;
 pub mod jsonl;
+pub mod run_file;
 pub mod scenario_file;
 pub mod slurm;
 pub mod sweep_files;
@@ -32,5 +33,6 @@ pub mod trial_output;
 
 pub use csv_table::CsvTable;
 pub use error::IoError;
+pub use run_file::{RunEnd, RunFile, RunMode};
 pub use scenario_file::{LoadedScenario, Override, load_scenario, read_json, read_posts};
-pub use trial_output::{TrialFiles, TrialReport, summary_line, write_atomically};
+pub use trial_output::{TrialFile, TrialFiles, read_typed, summary_line, write_atomically};

@@ -5,15 +5,17 @@
 
 use std::path::{Path, PathBuf};
 
-use aquamilr_sim::{Outcome, TickRecord};
-use aquamilr_sweep::{Plan, SweepDefinition, TrialRecord, record, stats::SurvivalPoint};
+use aquamilr_keys::Key;
+use aquamilr_sim::{Outcome, Scenario, TickRecord};
+use aquamilr_sweep::{Plan, Shard, SweepDefinition, TrialRecord, record, stats::SurvivalPoint};
+use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
 use crate::error::IoError;
 use crate::jsonl::JsonLines;
 use crate::scenario_file::{load_scenario, read_json};
 use crate::trajectory;
-use crate::trial_output::write_atomically;
+use crate::trial_output::{read_typed, write_atomically};
 
 /// The journal of finished trials in a sweep folder.
 pub const JOURNAL: &str = "journal.jsonl";
@@ -50,23 +52,134 @@ fn serde_path_to_json(document: Value) -> Result<SweepDefinition, String> {
     })
 }
 
-/// What identifies a sweep: the definition, every resolved configuration, the version and the
-/// model fingerprint.
-pub fn fingerprint(plan: &Plan) -> Value {
-    serde_json::json!({
-        "model_fingerprint": aquamilr_sim::MODEL_FINGERPRINT,
-        "definition": plan.definition,
-        "base_scenario": plan.base,
-        "varied_keys": plan.varied_keys,
-        "configurations": plan.configurations.iter().map(|c| serde_json::json!({"index": c.index, "values": c.values})).collect::<Vec<_>>(),
-        "aquamilr_version": env!("CARGO_PKG_VERSION"),
-        "shard": plan.shard,
-    })
+/// One configuration as the sweep's files record it: its index and the varied keys' values.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ConfigurationValues {
+    /// Its index.
+    pub index: usize,
+    /// The varied keys' values, in `varied_keys` order.
+    pub values: Vec<Value>,
 }
 
-/// Refuses the folder `dir` whose stored definition was made by another model.
-pub(crate) fn check_model(dir: &Path, stored: &Value) -> Result<(), IoError> {
-    let found = stored["model_fingerprint"].as_str().unwrap_or("none");
+/// `definition.json`: what identifies a sweep (the definition, its resolved base, every
+/// configuration, the version, the model fingerprint and the shard), fields in the file's order.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SweepIdentity {
+    /// The aquamilr version that made it.
+    pub aquamilr_version: String,
+    /// The base scenario, `set` applied, every default filled in.
+    pub base_scenario: Scenario,
+    /// Every configuration.
+    pub configurations: Vec<ConfigurationValues>,
+    /// The sweep file, with any command-line trials and seed applied.
+    pub definition: SweepDefinition,
+    /// The model that ran its trials ([`aquamilr_sim::MODEL_FINGERPRINT`]).
+    pub model_fingerprint: String,
+    /// The slice of the sweep the folder holds (`None`: all of it).
+    pub shard: Option<Shard>,
+    /// The varied keys, sorted.
+    pub varied_keys: Vec<Key>,
+}
+
+impl SweepIdentity {
+    /// The identity of `plan` under this build's model.
+    pub fn of(plan: &Plan) -> Self {
+        Self {
+            aquamilr_version: env!("CARGO_PKG_VERSION").to_string(),
+            base_scenario: Scenario::parse(plan.base.clone()).expect("a plan's base is a scenario"),
+            configurations: plan
+                .configurations
+                .iter()
+                .map(|c| ConfigurationValues { index: c.index, values: c.values.clone() })
+                .collect(),
+            definition: plan.definition.clone(),
+            model_fingerprint: aquamilr_sim::MODEL_FINGERPRINT.to_string(),
+            shard: plan.shard,
+            varied_keys: plan.varied_keys.clone(),
+        }
+    }
+
+    /// The plan it records, expanded again from its definition over its base.
+    pub fn plan(&self, path: &Path) -> Result<Plan, IoError> {
+        let document = serde_json::to_value(&self.base_scenario).expect("a scenario always serializes");
+        let mut plan = Plan::new(self.definition.clone(), document)
+            .map_err(|e| IoError::Sweep { path: path.to_path_buf(), message: e.to_string() })?;
+        plan.shard = self.shard;
+        Ok(plan)
+    }
+}
+
+/// `sweep.json`: a finished sweep folder's identity, its size and what producing it cost,
+/// fields in the file's order.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SweepFile {
+    /// The aquamilr version that wrote it.
+    pub aquamilr_version: String,
+    /// The base scenario, `set` applied.
+    pub base_scenario: Scenario,
+    /// Every configuration.
+    pub configurations: Vec<ConfigurationValues>,
+    /// What producing the folder's trials cost.
+    pub cost: SweepCost,
+    /// The sweep file.
+    pub definition: SweepDefinition,
+    /// The model that ran its trials.
+    pub model_fingerprint: String,
+    /// The sweep's name.
+    pub name: String,
+    /// The sweep seed.
+    pub seed: u64,
+    /// The shard the folder holds (`None`: all of it).
+    pub shard: Option<Shard>,
+    /// Trials per configuration.
+    pub trials: usize,
+    /// Trials in the folder.
+    pub trials_in_folder: usize,
+    /// The varied keys, sorted.
+    pub varied_keys: Vec<Key>,
+}
+
+impl SweepFile {
+    /// Reads `sweep.json` at `path`.
+    pub fn read(path: &Path) -> Result<Self, IoError> {
+        read_typed(path)
+    }
+
+    /// Its identity.
+    pub fn identity(&self) -> SweepIdentity {
+        SweepIdentity {
+            aquamilr_version: self.aquamilr_version.clone(),
+            base_scenario: self.base_scenario.clone(),
+            configurations: self.configurations.clone(),
+            definition: self.definition.clone(),
+            model_fingerprint: self.model_fingerprint.clone(),
+            shard: self.shard,
+            varied_keys: self.varied_keys.clone(),
+        }
+    }
+}
+
+/// Only the model fingerprint of a folder's `definition.json` (whatever else it holds, so that
+/// a folder of an older version is recognised as stale, not as malformed).
+#[derive(Deserialize)]
+struct Fingerprint {
+    #[serde(default)]
+    model_fingerprint: Option<String>,
+}
+
+/// The model fingerprint recorded in the folder `dir` (`none` when it has none).
+pub fn folder_fingerprint(dir: &Path) -> Result<String, IoError> {
+    let path = dir.join(DEFINITION);
+    let found: Fingerprint = serde_json::from_value(read_json(&path)?)
+        .map_err(|e| IoError::Format { path: path.clone(), message: e.to_string() })?;
+    Ok(found.model_fingerprint.unwrap_or_else(|| "none".into()))
+}
+
+/// Refuses the folder `dir` whose trials another model made (fingerprint `found`).
+pub(crate) fn check_model(dir: &Path, found: &str) -> Result<(), IoError> {
     if found == aquamilr_sim::MODEL_FINGERPRINT {
         Ok(())
     } else {
@@ -81,11 +194,16 @@ pub(crate) fn check_model(dir: &Path, stored: &Value) -> Result<(), IoError> {
 /// Whether the sweep folder `dir` holds trials of another model (false for a folder that is
 /// not a sweep folder yet).
 pub fn is_stale(dir: &Path) -> Result<bool, IoError> {
-    let path = dir.join(DEFINITION);
-    if !path.exists() {
+    if !dir.join(DEFINITION).exists() {
         return Ok(false);
     }
-    Ok(matches!(check_model(dir, &read_json(&path)?), Err(IoError::StaleModel { .. })))
+    Ok(folder_fingerprint(dir)? != aquamilr_sim::MODEL_FINGERPRINT)
+}
+
+/// The first place two documents differ, by dotted key, for messages.
+pub(crate) fn difference<T: Serialize>(found: &T, wanted: &T) -> String {
+    let to_value = |value: &T| serde_json::to_value(value).expect("serializes");
+    first_difference(&to_value(found), &to_value(wanted), "")
 }
 
 /// The files a sweep folder holds (the definition, the journal, the outputs, the trajectories and
@@ -113,7 +231,8 @@ pub fn clear(dir: &Path) -> Result<(), IoError> {
     Ok(())
 }
 
-/// The plan a sweep folder was made by, rebuilt from its `definition.json`.
+/// The plan a sweep folder was made by, rebuilt from its `definition.json`: refused if another
+/// model made it, or if this version would not make the same sweep of its definition.
 pub fn folder_plan(dir: &Path) -> Result<Plan, IoError> {
     let path = dir.join(DEFINITION);
     if !path.exists() {
@@ -122,19 +241,17 @@ pub fn folder_plan(dir: &Path) -> Result<Plan, IoError> {
             message: "not a sweep folder: it has no definition.json".into(),
         });
     }
-    let stored = read_json(&path)?;
-    check_model(dir, &stored)?;
-    let invalid = |message: String| IoError::Sweep { path: path.clone(), message };
-    let definition: SweepDefinition =
-        serde_path_to_json(stored["definition"].clone()).map_err(|e| invalid(format!("definition: {e}")))?;
-    let mut plan =
-        Plan::new(definition, stored["base_scenario"].clone()).map_err(|e| invalid(e.to_string()))?;
-    plan.shard =
-        serde_json::from_value(stored["shard"].clone()).map_err(|e| invalid(format!("shard: {e}")))?;
-    if fingerprint(&plan) != stored {
-        return Err(invalid(
-            "it does not match what this aquamilr version makes of its definition (another version?)".into(),
-        ));
+    check_model(dir, &folder_fingerprint(dir)?)?;
+    let stored: SweepIdentity = read_typed(&path)?;
+    let plan = stored.plan(&path)?;
+    if SweepIdentity::of(&plan) != stored {
+        return Err(IoError::Sweep {
+            path,
+            message: format!(
+                "it does not match what this aquamilr version makes of its definition ({}; another version?)",
+                difference(&stored, &SweepIdentity::of(&plan))
+            ),
+        });
     }
     Ok(plan)
 }
@@ -144,11 +261,7 @@ pub fn folder_plan(dir: &Path) -> Result<Plan, IoError> {
 /// ask that this aquamilr version would make the same sweep of it.
 pub fn sweep_json_plan(dir: &Path) -> Result<Plan, IoError> {
     let path = dir.join("sweep.json");
-    let stored = read_json(&path)?;
-    let invalid = |message: String| IoError::Sweep { path: path.clone(), message };
-    let definition: SweepDefinition =
-        serde_path_to_json(stored["definition"].clone()).map_err(|e| invalid(format!("definition: {e}")))?;
-    Plan::new(definition, stored["base_scenario"].clone()).map_err(|e| invalid(e.to_string()))
+    SweepFile::read(&path)?.identity().plan(&path)
 }
 
 /// The finished trials journalled in `dir` (complete lines only), sorted.
@@ -178,11 +291,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<(Plan, Vec<TrialRecord>), I
         }
         shards.push((dir.clone(), plan));
     }
-    let whole = |plan: &Plan| {
-        let mut value = fingerprint(plan);
-        value["shard"] = Value::Null;
-        value
-    };
+    let whole = |plan: &Plan| SweepIdentity { shard: None, ..SweepIdentity::of(plan) };
     let reference = whole(&shards[0].1);
     for (dir, plan) in &shards[1..] {
         if whole(plan) != reference {
@@ -190,7 +299,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<(Plan, Vec<TrialRecord>), I
                 "{} and {} hold different sweeps ({})",
                 shards[0].0.display(),
                 dir.display(),
-                first_difference(&whole(plan), &reference, "")
+                difference(&whole(plan), &reference)
             )));
         }
     }
@@ -279,17 +388,17 @@ impl Journal {
     pub fn open(dir: &Path, plan: &Plan) -> Result<(Self, Vec<TrialRecord>), IoError> {
         let write_error = |reason| IoError::Write { path: dir.to_path_buf(), reason };
         std::fs::create_dir_all(dir.join("trajectories")).map_err(write_error)?;
-        let wanted = fingerprint(plan);
+        let wanted = SweepIdentity::of(plan);
         let definition_path = dir.join(DEFINITION);
         if definition_path.exists() {
-            let found = read_json(&definition_path)?;
-            check_model(dir, &found)?;
+            check_model(dir, &folder_fingerprint(dir)?)?;
+            let found: SweepIdentity = read_typed(&definition_path)?;
             if found != wanted {
                 return Err(IoError::Sweep {
                     path: dir.to_path_buf(),
                     message: format!(
                         "this folder holds a different sweep ({}); results are never mixed: use another --out or delete the folder",
-                        first_difference(&found, &wanted, "")
+                        difference(&found, &wanted)
                     ),
                 });
             }
@@ -473,12 +582,10 @@ pub struct SweepCost {
     pub jobs: usize,
 }
 
-/// The cost recorded in the sweep folder `dir` (zero if it has none).
+/// The cost recorded in the sweep folder `dir` (zero if it has no sweep.json this version
+/// reads).
 pub fn recorded_cost(dir: &Path) -> SweepCost {
-    read_json(&dir.join("sweep.json"))
-        .ok()
-        .and_then(|sweep| serde_json::from_value(sweep["cost"].clone()).ok())
-        .unwrap_or_default()
+    SweepFile::read(&dir.join("sweep.json")).map(|sweep| sweep.cost).unwrap_or_default()
 }
 
 /// Writes the sorted outputs of a complete sweep into `dir`, each atomically; `cost` is what
@@ -492,12 +599,21 @@ pub fn write_outputs(
     write_atomically(&dir.join("trials.csv"), &trials_csv(plan, records))?;
     write_atomically(&dir.join("summary.csv"), &summary_csv(plan, records))?;
     write_atomically(&dir.join("survival.csv"), &survival_csv(plan, records))?;
-    let mut sweep = fingerprint(plan);
-    sweep["name"] = Value::String(plan.definition.name.clone());
-    sweep["trials_in_folder"] = records.len().into();
-    sweep["trials"] = plan.definition.trials.into();
-    sweep["seed"] = plan.definition.seed.into();
-    sweep["cost"] = serde_json::to_value(cost).expect("serializes");
+    let identity = SweepIdentity::of(plan);
+    let sweep = SweepFile {
+        aquamilr_version: identity.aquamilr_version,
+        base_scenario: identity.base_scenario,
+        configurations: identity.configurations,
+        cost: *cost,
+        definition: identity.definition,
+        model_fingerprint: identity.model_fingerprint,
+        name: plan.definition.name.clone(),
+        seed: plan.definition.seed,
+        shard: identity.shard,
+        trials: plan.definition.trials,
+        trials_in_folder: records.len(),
+        varied_keys: identity.varied_keys,
+    };
     let text = serde_json::to_string_pretty(&sweep).expect("serializes") + "\n";
     write_atomically(&dir.join("sweep.json"), text.as_bytes())
 }

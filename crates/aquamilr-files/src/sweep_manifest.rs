@@ -5,7 +5,7 @@ use std::path::Path;
 use serde_json::Value;
 
 use crate::error::IoError;
-use crate::scenario_file::read_json;
+use crate::sweep_files::SweepFile;
 
 /// One varied key and its value in one configuration (JSON: a number, a boolean, ...).
 #[derive(Clone, Debug, PartialEq)]
@@ -40,54 +40,37 @@ pub struct SweepManifest {
     pub base_scenario: Value,
 }
 
-/// The settings of a configuration's `values`: an object by dotted key, or an array in
-/// `varied_keys` order (missing values read as null).
-fn settings_of(varied_keys: &[String], values: &Value) -> Vec<Setting> {
-    varied_keys
-        .iter()
-        .enumerate()
-        .map(|(k, key)| {
-            let value = match values {
-                Value::Array(list) => list.get(k).cloned().unwrap_or(Value::Null),
-                object => object[key].clone(),
-            };
-            Setting { key: key.clone(), value }
-        })
-        .collect()
-}
-
 impl SweepManifest {
     /// Reads `sweep.json` at `path`.
     pub fn read(path: &Path) -> Result<Self, IoError> {
-        Ok(Self::from_json(&read_json(path)?))
+        Ok(Self::of(&SweepFile::read(path)?))
     }
 
-    /// The manifest of a parsed `sweep.json`; missing fields read as empty.
-    pub fn from_json(document: &Value) -> Self {
-        let name = document["name"].as_str().unwrap_or("sweep").to_string();
-        let varied_keys: Vec<String> = document["varied_keys"]
-            .as_array()
-            .map(|keys| keys.iter().filter_map(|k| k.as_str().map(str::to_string)).collect())
-            .unwrap_or_default();
-        let mut configurations: Vec<Configuration> = document["configurations"]
-            .as_array()
-            .map(|list| {
-                list.iter()
+    /// The manifest of `sweep`.
+    pub fn of(sweep: &SweepFile) -> Self {
+        let varied_keys: Vec<String> = sweep.varied_keys.iter().map(ToString::to_string).collect();
+        let mut configurations: Vec<Configuration> = sweep
+            .configurations
+            .iter()
+            .map(|entry| Configuration {
+                index: entry.index,
+                settings: varied_keys
+                    .iter()
                     .enumerate()
-                    .map(|(position, entry)| Configuration {
-                        index: entry["index"].as_u64().map_or(position, |i| i as usize),
-                        settings: settings_of(&varied_keys, &entry["values"]),
+                    .map(|(k, key)| Setting {
+                        key: key.clone(),
+                        value: entry.values.get(k).cloned().unwrap_or(Value::Null),
                     })
-                    .collect()
+                    .collect(),
             })
-            .unwrap_or_default();
+            .collect();
         configurations.sort_by_key(|c| c.index);
         Self {
-            name,
+            name: sweep.name.clone(),
             varied_keys,
             configurations,
-            trials: document["trials"].as_u64().unwrap_or(0),
-            base_scenario: document["base_scenario"].clone(),
+            trials: sweep.trials as u64,
+            base_scenario: serde_json::to_value(&sweep.base_scenario).expect("a scenario always serializes"),
         }
     }
 
@@ -109,21 +92,38 @@ impl SweepManifest {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::sweep_files::{ConfigurationValues, SweepCost};
     use serde_json::json;
+
+    fn sweep(configurations: Vec<ConfigurationValues>) -> SweepFile {
+        let definition = serde_json::from_value(json!({
+            "name": "g_sweep", "base": "b.json", "trials": 4, "seed": 1,
+            "grid": {"compliance.feedback": [false, true], "compliance.g": [0.0, 1.0]}
+        }))
+        .unwrap();
+        SweepFile {
+            aquamilr_version: "test".into(),
+            base_scenario: aquamilr_sim::Scenario::default(),
+            configurations,
+            cost: SweepCost::default(),
+            definition,
+            model_fingerprint: "test".into(),
+            name: "g_sweep".into(),
+            seed: 1,
+            shard: None,
+            trials: 4,
+            trials_in_folder: 0,
+            varied_keys: ["compliance.feedback", "compliance.g"].map(|k| k.parse().unwrap()).to_vec(),
+        }
+    }
 
     #[test]
     fn settings_follow_varied_keys_and_fall_back_to_the_base_scenario() {
-        let manifest = SweepManifest::from_json(&json!({
-            "name": "g_sweep",
-            "varied_keys": ["compliance.feedback", "compliance.g"],
-            "configurations": [
-                {"index": 1, "values": {"compliance.g": 1.0, "compliance.feedback": true}},
-                {"index": 0, "values": {"compliance.g": 0.0, "compliance.feedback": false}}
-            ],
-            "trials": 4,
-            "base_scenario": {"compliance": {"feedback": false, "g": 1.0}, "gait": {"spatial_freq": 0.6}}
-        }));
-        assert_eq!(manifest.configurations[0].index, 0);
+        let manifest = SweepManifest::of(&sweep(vec![
+            ConfigurationValues { index: 1, values: vec![json!(true), json!(1.0)] },
+            ConfigurationValues { index: 0, values: vec![json!(false), json!(0.0)] },
+        ]));
+        assert_eq!(manifest.configurations[0].index, 0, "sorted by index");
         assert_eq!(manifest.configurations[1].settings[0].value, json!(true));
         assert!(manifest.runs_feedback(&manifest.configurations[1]));
         assert!(!manifest.runs_feedback(&manifest.configurations[0]));
@@ -132,13 +132,10 @@ mod tests {
     }
 
     #[test]
-    fn values_may_also_be_listed_in_varied_key_order() {
-        let manifest = SweepManifest::from_json(&json!({
-            "varied_keys": ["compliance.g", "gait.spatial_freq"],
-            "configurations": [{"index": 0, "values": [0.5, 0.9]}, {"index": 1, "values": [1.0]}]
-        }));
-        assert_eq!(manifest.name, "sweep");
-        assert_eq!(manifest.configurations[0].settings[1].value, json!(0.9));
-        assert_eq!(manifest.configurations[1].settings[1].value, Value::Null);
+    fn a_value_the_file_lacks_reads_as_null() {
+        let manifest =
+            SweepManifest::of(&sweep(vec![ConfigurationValues { index: 0, values: vec![json!(true)] }]));
+        assert_eq!(manifest.name, "g_sweep");
+        assert_eq!(manifest.configurations[0].settings[1].value, Value::Null);
     }
 }

@@ -3,16 +3,18 @@
 
 use std::path::{Path, PathBuf};
 
-use aquamilr_sim::{Outcome, Pose2, Scenario, TrialResult};
-use serde::Serialize;
+use aquamilr_sim::{Outcome, Pose2, Scenario, TrialResult, ValidScenario};
+use serde::{Deserialize, Serialize};
 
 use crate::error::IoError;
 
-/// The content of `trial.json`.
-#[derive(Clone, Debug, Serialize)]
-pub struct TrialReport<'a> {
+/// `trial.json`, written by `aquamilr run` and read back (by `aquamilr view`, and as a robot
+/// trial by `aquamilr calibrate`) through this one type.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TrialFile {
     /// The scenario's name.
-    pub scenario_name: &'a str,
+    pub scenario_name: String,
     /// The trial seed.
     pub seed: u64,
     /// How the trial ended.
@@ -30,16 +32,16 @@ pub struct TrialReport<'a> {
     /// Physics steps taken.
     pub steps: u64,
     /// The aquamilr version that produced it.
-    pub aquamilr_version: &'a str,
+    pub aquamilr_version: String,
     /// The fully resolved scenario.
-    pub scenario: &'a Scenario,
+    pub scenario: Scenario,
 }
 
-impl<'a> TrialReport<'a> {
-    /// The report of `result` for `scenario`.
-    pub fn new(scenario: &'a Scenario, result: &TrialResult) -> Self {
+impl TrialFile {
+    /// The file of `result` for `scenario`.
+    pub fn new(scenario: &ValidScenario, result: &TrialResult) -> Self {
         Self {
-            scenario_name: &scenario.name,
+            scenario_name: scenario.name.clone(),
             seed: result.seed,
             outcome: result.outcome,
             distance_m: result.distance_m,
@@ -48,17 +50,44 @@ impl<'a> TrialReport<'a> {
             start: result.start,
             end: result.end,
             steps: result.steps,
-            aquamilr_version: env!("CARGO_PKG_VERSION"),
-            scenario,
+            aquamilr_version: env!("CARGO_PKG_VERSION").to_string(),
+            scenario: scenario.scenario().clone(),
         }
     }
 
     /// Pretty JSON with a final newline.
     pub fn to_json(&self) -> String {
-        let mut text = serde_json::to_string_pretty(self).expect("a report always serializes");
+        let mut text = serde_json::to_string_pretty(self).expect("a trial file always serializes");
         text.push('\n');
         text
     }
+
+    /// Reads `trial.json` at `path`, naming the field of any problem.
+    pub fn read(path: &Path) -> Result<Self, IoError> {
+        read_typed(path)
+    }
+
+    /// Its scenario, checked again (a file may have been edited or made by another version).
+    pub fn valid_scenario(&self, path: &Path) -> Result<ValidScenario, IoError> {
+        self.scenario
+            .clone()
+            .validate()
+            .map_err(|reason| IoError::Scenario { path: path.to_path_buf(), reason })
+    }
+}
+
+/// Reads the JSON file at `path` into `T`, naming the dotted field of any problem (and the
+/// file).
+pub fn read_typed<T: serde::de::DeserializeOwned>(path: &Path) -> Result<T, IoError> {
+    let document = crate::read_json(path)?;
+    serde_path_to_error::deserialize(document).map_err(|error| {
+        let field = error.path().to_string();
+        let message = error.into_inner().to_string();
+        IoError::Format {
+            path: path.to_path_buf(),
+            message: if field == "." { message } else { format!("{field}: {message}") },
+        }
+    })
 }
 
 /// Writes `bytes` to `path` through a temporary file in the same folder and a rename, so the

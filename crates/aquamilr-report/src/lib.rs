@@ -18,6 +18,7 @@ pub mod calibration_report;
 pub mod error;
 pub mod figures;
 pub mod paper_report;
+pub mod reproduction;
 pub mod trial_picture;
 
 pub use error::ReportError;

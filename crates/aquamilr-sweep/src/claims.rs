@@ -104,6 +104,21 @@ fn clearly_above(a: &Summary, b: &Summary) -> bool {
     a.success_interval.0 > b.success_interval.1
 }
 
+/// The paper's experiments, in the paper's order, named as their sweep files.
+pub const EXPERIMENTS: [&str; 5] = ["g_sweep", "xi_sweep", "amplitude_sweep", "omega_sweep", "controller"];
+
+/// The claims of the experiment `name` (one of [`EXPERIMENTS`]; none for another name).
+pub fn of_experiment(name: &str, finished: &Finished) -> Vec<ClaimCheck> {
+    match name {
+        "g_sweep" => g_sweep(finished),
+        "xi_sweep" => xi_sweep(finished),
+        "amplitude_sweep" => amplitude_sweep(finished),
+        "omega_sweep" => omega_sweep(finished),
+        "controller" => controller(finished),
+        _ => Vec::new(),
+    }
+}
+
 /// Checks the G sweep's claims.
 pub fn g_sweep(sweep: &Finished) -> Vec<ClaimCheck> {
     let experiment = sweep.plan.definition.name.clone();

@@ -3,17 +3,16 @@
 
 use std::path::{Path, PathBuf};
 
-use aquamilr_sim::{Model, Scenario, ValidScenario};
-use serde_json::Value;
+use aquamilr_sim::Model;
 
 use crate::error::ViewError;
 use crate::page::replay_html;
 use crate::replay::{ControllerSummary, HeadTrack, RecordSource, Replay, ReplayHeader, Scene, TickSeries};
 use crate::sweep_index::{ConfigurationCard, TrialZero, sweep_index_html};
-use aquamilr_files::CsvTable;
 use aquamilr_files::sweep_files::{summary_columns, sweep_json_plan, trajectory_path, varied_columns};
 use aquamilr_files::sweep_manifest::Setting;
 use aquamilr_files::write_atomically;
+use aquamilr_files::{CsvTable, RunEnd, RunFile, RunMode, TrialFile};
 use aquamilr_report::figures::labels::{setting_text, settings_text};
 
 /// What `aquamilr view` found in a folder.
@@ -68,79 +67,59 @@ pub fn folder_kind(dir: &Path) -> Result<FolderKind, ViewError> {
     }
 }
 
-/// The resolved scenario `document` (from `path`) and its model.
-fn model_of(document: &Value, path: &Path) -> Result<(ValidScenario, Model), ViewError> {
-    let invalid = |reason| aquamilr_files::IoError::Scenario { path: path.to_path_buf(), reason };
-    let scenario = Scenario::from_value(document.clone()).map_err(invalid)?;
-    let model = Model::new(&scenario);
-    Ok((scenario, model))
-}
-
-fn pulley_radius_m(model: &Model) -> f64 {
-    model.servo.pulley_radius_m
-}
-
-/// A field of a JSON file, or an error naming it.
-fn field<'a>(document: &'a Value, key: &str, path: &Path) -> Result<&'a Value, ViewError> {
-    document.get(key).filter(|value| !value.is_null()).ok_or_else(|| view_error(path, format!("lacks {key}")))
-}
-
-fn number(document: &Value, key: &str, path: &Path) -> Result<f64, ViewError> {
-    field(document, key, path)?.as_f64().ok_or_else(|| view_error(path, format!("{key} is not a number")))
-}
-
-/// The replay of a trial: `report` is trial.json's content (read from `report_path`),
-/// `trajectory` its trajectory.csv.
-pub fn trial_replay(report: &Value, report_path: &Path, trajectory: &CsvTable) -> Result<Replay, ViewError> {
-    let scenario = field(report, "scenario", report_path)?;
-    let (valid, model) = model_of(scenario, report_path)?;
-    let text = |key: &str| -> Result<String, ViewError> {
-        Ok(field(report, key, report_path)?.as_str().unwrap_or_default().to_string())
-    };
+/// The replay of a trial: `report` is its trial.json (read from `report_path`), `trajectory`
+/// its trajectory.csv.
+pub fn trial_replay(
+    report: &TrialFile,
+    report_path: &Path,
+    trajectory: &CsvTable,
+) -> Result<Replay, ViewError> {
+    let valid = report.valid_scenario(report_path)?;
+    let model = Model::new(&valid);
     let header = ReplayHeader {
-        title: text("scenario_name")?,
+        title: report.scenario_name.clone(),
         subtitle: "simulation".into(),
-        seed: Some(field(report, "seed", report_path)?.to_string()),
-        outcome: text("outcome")?,
-        distance_m: Some(number(report, "distance_m", report_path)?),
-        duration_s: number(report, "duration_s", report_path)?,
-        mean_speed_m_s: Some(number(report, "mean_speed_m_s", report_path)?),
+        seed: Some(report.seed.to_string()),
+        outcome: report.outcome.name().to_string(),
+        distance_m: Some(report.distance_m),
+        duration_s: report.duration_s,
+        mean_speed_m_s: Some(report.mean_speed_m_s),
         scene_note: None,
-        scenario: scenario.clone(),
+        scenario: valid.to_value(),
     };
     Ok(Replay {
         header,
         scene: Some(Scene::of(&model, true)),
         controller: ControllerSummary::of(&valid),
-        ticks: TickSeries::read(trajectory, RecordSource::Simulated, pulley_radius_m(&model))?,
+        ticks: TickSeries::read(trajectory, RecordSource::Simulated, model.servo.pulley_radius_m)?,
     })
 }
 
 /// The replay of a robot log: `summary` is run.json's content, `trajectory` the log; the head's
 /// path comes from `track`, if given.
 pub fn robot_replay(
-    summary: &Value,
+    summary: &RunFile,
     summary_path: &Path,
     trajectory: &CsvTable,
     track: Option<&HeadTrack>,
 ) -> Result<Replay, ViewError> {
-    let scenario = field(summary, "scenario", summary_path)?;
-    let (valid, model) = model_of(scenario, summary_path)?;
-    let mut ticks = TickSeries::read(trajectory, RecordSource::Robot, pulley_radius_m(&model))?;
+    let valid = summary.valid_scenario(summary_path)?;
+    let model = Model::new(&valid);
+    let mut ticks = TickSeries::read(trajectory, RecordSource::Robot, model.servo.pulley_radius_m)?;
     if let Some(track) = track {
         ticks.set_head_track(track);
     }
-    let outcome = &summary["outcome"];
-    let outcome_text = match outcome["kind"].as_str().unwrap_or("unknown") {
-        "stopped" => format!("stopped at tick {}", outcome["tick"]),
-        "faulted" => format!("faulted: {}", outcome["cause"].as_str().unwrap_or("unknown cause")),
-        other => other.to_string(),
+    let outcome_text = match &summary.outcome {
+        RunEnd::Completed => "completed".to_string(),
+        RunEnd::Stopped { tick } => format!("stopped at tick {tick}"),
+        RunEnd::Faulted { cause, .. } => format!("faulted: {cause}"),
+        RunEnd::LogFailed { .. } => "log_failed".to_string(),
     };
-    let mode = if summary["mode"] == "dry_run" { "dry run, torque off" } else { "live" };
+    let mode = if summary.mode == RunMode::DryRun { "dry run, torque off" } else { "live" };
     let distance_m = ticks.head_distance_m();
     let duration_s = ticks.duration_s();
     let header = ReplayHeader {
-        title: scenario.get("name").and_then(Value::as_str).unwrap_or_default().to_string(),
+        title: valid.name.clone(),
         subtitle: format!("robot run ({mode})"),
         seed: None,
         outcome: outcome_text,
@@ -153,7 +132,7 @@ pub fn robot_replay(
              posts."
                 .to_string()
         }),
-        scenario: scenario.clone(),
+        scenario: valid.to_value(),
     };
     Ok(Replay {
         header,
@@ -178,13 +157,13 @@ pub fn view_pages(dir: &Path, track: Option<&Path>) -> Result<Vec<(PathBuf, Stri
     match kind {
         FolderKind::Trial => {
             let report_path = dir.join("trial.json");
-            let report = aquamilr_files::read_json(&report_path)?;
+            let report = TrialFile::read(&report_path)?;
             let table = CsvTable::read(&dir.join("trajectory.csv"))?;
             Ok(vec![(dir.join(TRIAL_PAGE), replay_html(&trial_replay(&report, &report_path, &table)?))])
         }
         FolderKind::RobotLog => {
             let summary_path = dir.join("run.json");
-            let summary = aquamilr_files::read_json(&summary_path)?;
+            let summary = RunFile::read(&summary_path)?;
             let table = CsvTable::read(&dir.join("trajectory.csv"))?;
             let track = track.map(|path| HeadTrack::read(&CsvTable::read(path)?)).transpose()?;
             let replay = robot_replay(&summary, &summary_path, &table, track.as_ref())?;
@@ -245,7 +224,7 @@ fn sweep_pages(dir: &Path) -> Result<Vec<(PathBuf, String)>, ViewError> {
         }
     }
     let plan = sweep_json_plan(dir)?;
-    let sweep: Value = aquamilr_files::read_json(&dir.join("sweep.json"))?;
+    let sweep = aquamilr_files::sweep_files::SweepFile::read(&dir.join("sweep.json"))?;
     let summary = CsvTable::read(&dir.join("summary.csv"))?;
     let trials = CsvTable::read(&dir.join("trials.csv"))?;
     let varied: Vec<String> = plan.varied_keys.iter().map(ToString::to_string).collect();
@@ -304,7 +283,7 @@ fn sweep_pages(dir: &Path) -> Result<Vec<(PathBuf, String)>, ViewError> {
                 header,
                 scene: Some(Scene::of(&model, true)),
                 controller: ControllerSummary::of(&configuration.scenario),
-                ticks: TickSeries::read(&table, RecordSource::Simulated, pulley_radius_m(&model))?,
+                ticks: TickSeries::read(&table, RecordSource::Simulated, model.servo.pulley_radius_m)?,
             };
             pages.push((dir.join(&replay_name), replay_html(&replay)));
         }

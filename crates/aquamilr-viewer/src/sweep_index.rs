@@ -3,8 +3,8 @@
 //! the sweep's figures. It holds no trajectory itself, so it stays small however long the
 //! trials were.
 
+use aquamilr_files::sweep_files::SweepFile;
 use aquamilr_sweep::Plan;
-use serde_json::Value;
 
 use crate::page::{escape_html, html_page};
 use aquamilr_report::figures::labels::number_text;
@@ -136,14 +136,14 @@ for (const button of document.querySelectorAll("button[data-replay]")) {
 /// The index page of a sweep: `sweep` is its sweep.json, `figures` the figure files (names
 /// relative to the folder).
 pub fn sweep_index_html(
-    sweep: &Value,
+    sweep: &SweepFile,
     plan: &Plan,
     cards: &[ConfigurationCard],
     figures: &[String],
 ) -> String {
     let name = &plan.definition.name;
     let facts = format!(
-        "{} configurations × {} trials (sweep seed {}), varied: {}; {} trials in the folder, {} s wall time",
+        "{} configurations × {} trials (sweep seed {}), varied: {}; {} trials in the folder, {:.1} s wall time",
         plan.configurations.len(),
         plan.definition.trials,
         plan.definition.seed,
@@ -152,8 +152,8 @@ pub fn sweep_index_html(
         } else {
             plan.varied_keys.iter().map(ToString::to_string).collect::<Vec<_>>().join(", ")
         },
-        sweep["trials_in_folder"],
-        sweep["wall_time_s"].as_f64().map_or("?".to_string(), |s| format!("{s:.1}")),
+        sweep.trials_in_folder,
+        sweep.cost.wall_time_s,
     );
     let figures_html = if figures.is_empty() {
         "<p>No figures yet: run <code>aquamilr plot</code> on this folder, then <code>aquamilr view</code> again.</p>"
@@ -173,7 +173,8 @@ pub fn sweep_index_html(
         format!("<div class=\"figures\">\n{}\n</div>", items.join("\n"))
     };
     let cards_html: Vec<String> = cards.iter().map(ConfigurationCard::html).collect();
-    let definition = serde_json::to_string_pretty(&sweep["definition"]).expect("JSON serializes");
+    let definition = serde_json::to_value(&sweep.definition).expect("a definition serializes");
+    let definition = serde_json::to_string_pretty(&definition).expect("JSON serializes");
     html_page(
         &format!("{name}: sweep"),
         STYLE,

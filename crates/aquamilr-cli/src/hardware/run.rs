@@ -7,13 +7,13 @@ use std::time::{SystemTime, UNIX_EPOCH};
 use anyhow::Context;
 use aquamilr_control::dynamixel::slots::joint_side;
 use aquamilr_control::dynamixel::{
-    DynamixelRobot, FaultCause, ReplyFault, ReplyTally, RobotConfig, RunReport, StartMode, run as run_loop,
+    DynamixelRobot, FaultCause, ReplyFault, RobotConfig, RunReport, StartMode, run as run_loop,
 };
 use aquamilr_control::{Controller, LoopEnd};
-use aquamilr_files::{load_scenario, write_atomically};
+use aquamilr_files::run_file::{OverrunRecord, ReplySummary, RunReplies};
+use aquamilr_files::{RunEnd, RunFile, RunMode, load_scenario, write_atomically};
 use aquamilr_sim::Scenario;
 use clap::Args;
-use serde_json::json;
 
 use super::robot_file::{self, backend_error};
 use super::robot_log::RobotLog;
@@ -190,27 +190,6 @@ fn to_ms(t_s: f64) -> f64 {
     (t_s * 1000.0).round() / 1000.0
 }
 
-/// Every servo's replies, sorted by ID, and their sum: `{intact, corrupt, no_reply,
-/// corrupt_fraction, servos: [{id, intact, corrupt, no_reply}]}`.
-fn replies_json(tally: &ReplyTally) -> serde_json::Value {
-    let total = tally.total();
-    let servos: Vec<_> = tally
-        .servos()
-        .iter()
-        .map(|servo| {
-            let counts = servo.replies;
-            json!({"id": servo.id, "intact": counts.intact, "corrupt": counts.corrupt, "no_reply": counts.no_reply})
-        })
-        .collect();
-    json!({
-        "intact": total.intact,
-        "corrupt": total.corrupt,
-        "no_reply": total.no_reply,
-        "corrupt_fraction": total.corrupt_fraction(),
-        "servos": servos,
-    })
-}
-
 /// `run.json`: what ran, on what, how it ended, and how the servos' replies went.
 fn write_summary(
     dir: &Path,
@@ -221,42 +200,37 @@ fn write_summary(
     reason: Option<&str>,
     duration_s: f64,
 ) -> anyhow::Result<()> {
-    let mut outcome = match &report.outcome {
-        LoopEnd::Completed => json!({"kind": "completed"}),
-        LoopEnd::Stopped { tick } => json!({"kind": "stopped", "tick": tick}),
-        LoopEnd::Faulted { tick, t_s, cause } => {
-            json!({"kind": "faulted", "tick": tick, "t_s": t_s, "cause": cause.to_string()})
-        }
+    let reason = reason.map(str::to_string);
+    let outcome = match &report.outcome {
+        LoopEnd::Completed => RunEnd::Completed,
+        LoopEnd::Stopped { tick } => RunEnd::Stopped { tick: *tick },
+        LoopEnd::Faulted { tick, t_s, cause } => RunEnd::Faulted {
+            tick: *tick,
+            t_s: *t_s,
+            cause: cause.to_string(),
+            overload: cause.overload(),
+            reason,
+        },
         LoopEnd::SinkFailed { tick, error } => {
-            json!({"kind": "log_failed", "tick": tick, "error": error.to_string()})
+            RunEnd::LogFailed { tick: *tick, error: error.to_string(), reason }
         }
     };
-    if let Some(reason) = reason {
-        outcome["reason"] = json!(reason);
-    }
-    let overruns: Vec<_> = report
-        .overruns
-        .iter()
-        .map(|overrun| json!({"tick": overrun.tick, "overrun_s": overrun.overrun_s, "skipped_ticks": overrun.skipped_ticks}))
-        .collect();
-    let summary = json!({
-        "aquamilr_version": env!("CARGO_PKG_VERSION"),
-        "mode": if mode == StartMode::DryRun { "dry_run" } else { "live" },
-        "outcome": outcome,
-        "duration_s": duration_s,
-        "ticks_run": report.ticks_run,
-        "overruns": overruns,
-        "replies": {
-            "start_up": replies_json(&report.start_up_replies),
-            "run": replies_json(&report.replies),
+    let summary = RunFile {
+        aquamilr_version: env!("CARGO_PKG_VERSION").to_string(),
+        duration_s,
+        mode: if mode == StartMode::DryRun { RunMode::DryRun } else { RunMode::Live },
+        outcome,
+        overruns: report.overruns.iter().map(OverrunRecord::from).collect(),
+        replies: RunReplies {
+            start_up: ReplySummary::of(&report.start_up_replies),
+            run: ReplySummary::of(&report.replies),
         },
-        "torque_confirmed_off": report.shutdown.confirmed_off,
-        "torque_unconfirmed": report.shutdown.unconfirmed,
-        "robot": serde_json::from_str::<serde_json::Value>(&robot.to_json())?,
-        "scenario": serde_json::to_value(scenario)?,
-    });
-    let mut text = serde_json::to_string_pretty(&summary)?;
-    text.push('\n');
-    write_atomically(&dir.join("run.json"), text.as_bytes())?;
+        robot: robot.clone(),
+        scenario: scenario.clone(),
+        ticks_run: report.ticks_run,
+        torque_confirmed_off: report.shutdown.confirmed_off.clone(),
+        torque_unconfirmed: report.shutdown.unconfirmed.clone(),
+    };
+    write_atomically(&dir.join("run.json"), summary.to_json().as_bytes())?;
     Ok(())
 }

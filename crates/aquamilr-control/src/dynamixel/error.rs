@@ -103,6 +103,14 @@ impl std::fmt::Display for StartupRefusal {
     }
 }
 
+impl FaultCause {
+    /// Whether a servo tripped its overload shutdown (Hardware Error Status with the overload
+    /// bit): on the robot, the paper's motor failure.
+    pub fn overload(&self) -> bool {
+        matches!(self, FaultCause::HardwareError(fault) if fault.status & aquamilr_xl430::hardware_error::OVERLOAD != 0)
+    }
+}
+
 /// `; ` and the corrupt replies, if any.
 fn then_corrupt(corrupt: &CorruptReplies) -> String {
     if corrupt.is_empty() { String::new() } else { format!("; {corrupt}") }

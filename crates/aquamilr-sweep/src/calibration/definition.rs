@@ -192,7 +192,7 @@ pub fn never_free(key: &Key) -> Option<String> {
 }
 
 /// A free parameter and its range.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct FreeParameter {
     /// The dotted scenario key.
     pub key: Key,
@@ -217,7 +217,7 @@ impl FreeParameter {
 }
 
 /// One scenario the targets need simulated.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct TargetConfiguration {
     /// What it is, for reports.
     pub label: String,
@@ -228,7 +228,7 @@ pub struct TargetConfiguration {
 }
 
 /// What a term compares.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum TermKind {
     /// A paper target's measure against its value.
@@ -247,7 +247,7 @@ pub enum TermKind {
 }
 
 /// One term of the objective: a squared, normalised miss.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Term {
     /// The target it comes from (index into the file's `targets`).
     pub target: usize,

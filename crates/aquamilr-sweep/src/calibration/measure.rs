@@ -161,7 +161,7 @@ impl ShapeStats {
 }
 
 /// One finished trial as a calibration sees it.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct TrialMetrics {
     /// How it ended.
     pub outcome: Outcome,

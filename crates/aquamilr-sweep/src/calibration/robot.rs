@@ -3,14 +3,14 @@
 //! trials of the same scenario, and the outcome of a hardware run read from head tracking.
 
 use aquamilr_sim::{Moment, Outcome, TrialRules};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
 use super::measure::{ShapeStats, TrialMetrics};
 use crate::stats::mean_sd;
 
 /// One trial the robot ran, as read from its folder.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct RobotTrial {
     /// The trial's folder name.
     pub label: String,
@@ -115,7 +115,7 @@ pub fn wasserstein_1(a: &[f64], b: &[f64]) -> f64 {
 }
 
 /// What one robot term compares.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum RobotComparison {
     /// The share of trials ending with this outcome.
@@ -131,7 +131,7 @@ pub enum RobotComparison {
 }
 
 /// One term comparing a group of robot trials (one scenario) with simulated ones.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct RobotTerm {
     /// What it compares.
     pub comparison: RobotComparison,
