@@ -1,4 +1,4 @@
-//! The rehearsal the README describes, with the binary only: `hardware virtual --sim` serves
+//! The rehearsal docs/hardware.md describes, with the binary only: `hardware virtual --sim` serves
 //! the simulated robot, and `hardware run` drives it live through the real serial code path,
 //! the controller and the physics together. The simulated servos answer like the robot's
 //! (scan: IDs 1..10, model 1090); the run powers them, commands eq. 1's gait, logs one row per

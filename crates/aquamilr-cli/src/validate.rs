@@ -2,8 +2,8 @@
 //! [`aquamilr_validate::validate`] and prints its table (or, with `--json`, the whole result as
 //! JSON); exit 0 unless a check fails (1), 2 for bad input.
 //!
-//! The limits, and why the paper's settings pass and a 0.5 Hz gait fails, are in the README
-//! ("Validating before deploying").
+//! The limits, and why the paper's settings pass and a 0.5 Hz gait fails, are in
+//! `docs/hardware.md` ("Validate").
 
 use std::path::PathBuf;
 

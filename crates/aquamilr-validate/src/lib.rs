@@ -5,8 +5,8 @@
 //! figure says where to look) or FAIL.
 //!
 //! It does no I/O and prints nothing: the CLI (`aquamilr validate`) prints the table and
-//! chooses the exit code. The limits and why the paper's settings pass are in the README,
-//! "Validating before deploying".
+//! chooses the exit code. The limits and why the paper's settings pass are in
+//! `docs/hardware.md`, "Validate".
 //!
 //! ```
 //! use aquamilr_control::dynamixel::RobotConfig;
