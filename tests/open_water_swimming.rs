@@ -109,11 +109,35 @@ fn the_body_starts_where_it_was_placed() {
 
 #[test]
 fn twice_the_body_mass_of_added_mass_stays_stable() {
-    // Coefficient 2 puts 2.4 kg of sideways added mass on a 1.2 kg body.
-    let (_, ticks) = swim(serde_json::json!({"fluid": {"added_mass_lateral": 2.0}}), 60.0);
-    let last = ticks.last().unwrap();
-    assert!(last.body().segments.iter().all(|p| p.x_m.is_finite() && p.y_m.is_finite()));
-    let (first, last) = (centroid(&ticks[0]), centroid(last));
-    let moved = (last[0] - first[0]).hypot(last[1] - first[1]);
-    assert!(moved > 0.05 && moved < 2.0, "swims a sane distance: {moved} m");
+    // Coefficient 2 puts 2.4 kg of sideways added mass on a 1.2 kg body. A lagged added-mass
+    // force that fed back on itself would grow the body's speed without bound; carried in the
+    // segments' own inertia it only slows their sideways motion. So the body's centre never
+    // moves faster than a body holding the commanded shape can advance without slipping (the
+    // kinematic bound, 0.57 m a cycle at 0.05 Hz: 0.028 m/s), with half again as margin for the
+    // centre's swing within a cycle, and it swims within a quarter of the distance it swims with
+    // the potential-flow coefficient 1 (measured: 0.69 m against 0.67 m in 60 s).
+    let (model, heavy) = swim(serde_json::json!({"fluid": {"added_mass_lateral": 2.0}}), 60.0);
+    let (_, light) = swim(serde_json::json!({}), 60.0);
+    let gait = &model.controller.gait;
+    let segment_m = model.segments[1].length_m;
+    let bound_m_s = 1.5
+        * gait.temporal_freq_hz
+        * aquamilr_sweep::kinematics::no_slip_advance_m(segment_m, gait.amplitude_rad, gait.spatial_freq, 5);
+    for pair in heavy.windows(2) {
+        let (a, b) = (centroid(&pair[0]), centroid(&pair[1]));
+        assert!(a[0].is_finite() && a[1].is_finite(), "t = {} s: the body left the numbers", pair[0].t_s);
+        let speed = (b[0] - a[0]).hypot(b[1] - a[1]) / (pair[1].t_s - pair[0].t_s);
+        assert!(
+            speed < bound_m_s,
+            "t = {} s: the centre moves at {speed} m/s, past {bound_m_s}",
+            pair[1].t_s
+        );
+    }
+    let distance = |ticks: &[TickRecord]| {
+        let (first, last) = (centroid(&ticks[0]), centroid(ticks.last().unwrap()));
+        (last[0] - first[0]).hypot(last[1] - first[1])
+    };
+    let (heavy_m, light_m) = (distance(&heavy), distance(&light));
+    assert!(light_m > 0.3, "the reference swims: {light_m} m");
+    assert!((heavy_m / light_m - 1.0).abs() < 0.25, "{heavy_m} m against {light_m} m");
 }

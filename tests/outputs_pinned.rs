@@ -19,14 +19,26 @@ fn hash(bytes: &[u8]) -> String {
     format!("{:016x}", hasher.finish())
 }
 
+/// Compares the file's hash with its pin; a mismatch says which file, both hashes, how big the
+/// file is and how it ends (its last line: the trial's end for a trajectory), so a changed pin
+/// can be told from a changed outcome. `AQUAMILR_PRINT_PINS=1` prints every hash as well, to
+/// update the pins after a deliberate change; it never skips the comparison.
 fn check(name: &str, path: &Path, pinned: &str) {
     let bytes = std::fs::read(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
     let found = hash(&bytes);
     if std::env::var_os("AQUAMILR_PRINT_PINS").is_some() {
         eprintln!("PIN {name} {found}");
-        return;
     }
-    assert_eq!(found, pinned, "{name} ({}) changed", path.display());
+    let text = String::from_utf8_lossy(&bytes);
+    let last = text.lines().last().unwrap_or("");
+    assert_eq!(
+        found,
+        pinned,
+        "{name} ({}) changed: its hash is now {found}, pinned {pinned}; {} bytes, {} lines, ending with:\n{last}",
+        path.display(),
+        bytes.len(),
+        text.lines().count()
+    );
 }
 
 #[test]

@@ -90,8 +90,12 @@ mod tests {
 
     #[test]
     fn system_fonts_set_the_text() {
+        // The figures' PNGs need a sans-serif system font for their text; without one they are
+        // drawn, but wordless. CI installs one (`.ci/run`: fonts-dejavu-core).
         let rasterizer = Rasterizer::new();
-        let Some(family) = &rasterizer.sans_family else { return };
+        let Some(family) = &rasterizer.sans_family else {
+            panic!("no sans-serif system font: install one (Debian: apt-get install fonts-dejavu-core)")
+        };
         assert!(!family.is_empty());
         let pixmap =
             tiny_skia::Pixmap::decode_png(&rasterizer.png(SVG, Path::new("text.png")).unwrap()).unwrap();
