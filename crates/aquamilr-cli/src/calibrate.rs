@@ -8,6 +8,7 @@ use std::sync::Mutex;
 use std::time::{Duration, Instant};
 
 use anyhow::Context;
+use aquamilr_files::FolderLock;
 use aquamilr_files::calibration_files::{CalibrationJournal, load_calibration};
 use aquamilr_report::calibration_outputs::write_outputs;
 use aquamilr_sweep::calibration::{EvaluationRecord, EvaluationSink, Stage, calibrate};
@@ -15,6 +16,7 @@ use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 
 use crate::UsageError;
+use crate::counts;
 use crate::sweep::default_jobs;
 
 /// Arguments of `aquamilr calibrate`.
@@ -23,10 +25,13 @@ pub struct CalibrateArgs {
     /// Calibration file (JSON); see scenarios/calibration/.
     calibration: PathBuf,
     /// Most fitted evaluations (the first is the base scenario's values).
-    #[arg(long, default_value_t = 100)]
+    #[arg(long, default_value_t = 100, value_parser = counts::calibration_budget,
+          help = counts::help("Most fitted evaluations (the first is the base scenario's values)",
+                              counts::CALIBRATION_BUDGET, "[default: 100]"))]
     budget: usize,
     /// Worker threads [default: every core].
-    #[arg(long)]
+    #[arg(long, value_parser = counts::jobs,
+          help = counts::help("Worker threads", counts::JOBS, "[default: every core]"))]
     jobs: Option<usize>,
     /// Output folder [default: results/calibration/<calibration name>].
     #[arg(long)]
@@ -118,12 +123,12 @@ impl EvaluationSink for JournalSink {
 pub fn run(args: CalibrateArgs) -> anyhow::Result<()> {
     let calibration = load_calibration(&args.calibration).map_err(|e| UsageError(e.into()))?;
     let jobs = args.jobs.unwrap_or_else(default_jobs);
-    if jobs == 0 || args.budget == 0 {
-        return Err(UsageError(anyhow::anyhow!("--jobs and --budget must be at least 1")).into());
-    }
     let name = calibration.definition.name.clone();
     let out = args.out.unwrap_or_else(|| PathBuf::from("results/calibration").join(&name));
-    let (journal, done) = CalibrationJournal::open(&out, &calibration).map_err(|e| UsageError(e.into()))?;
+    // Held until the outputs are written: one process per calibration folder.
+    let folder = FolderLock::acquire(&out).map_err(|e| UsageError(e.into()))?;
+    let (journal, done) =
+        CalibrationJournal::open(&folder, &calibration).map_err(|e| UsageError(e.into()))?;
     let fitted: Vec<&EvaluationRecord> = done.iter().filter(|r| r.stage == Stage::Fit).collect();
     let best = fitted.iter().take(args.budget).filter_map(|r| r.objective).reduce(f64::min);
     let progress = Progress::new(&name, args.budget, fitted.len().min(args.budget), best);
@@ -135,6 +140,7 @@ pub fn run(args: CalibrateArgs) -> anyhow::Result<()> {
         bar.finish();
     }
     write_outputs(&out, &calibration, &run).with_context(|| format!("writing {}", out.display()))?;
+    drop(folder);
     let best = run.best();
     println!(
         "{name}: objective {} at the defaults -> {} at evaluation {} of {} ({} evaluations run now in {:.1} s; {}) -> {}",

@@ -1,6 +1,7 @@
 //! `aquamilr`: parse the command line, build a plan, dispatch. No physics lives here.
 
 mod calibrate;
+mod counts;
 mod hardware;
 mod keys;
 mod merge;
@@ -15,7 +16,10 @@ mod view;
 
 use std::process::ExitCode;
 
-use clap::{Parser, Subcommand};
+use aquamilr_files::IoError;
+use aquamilr_report::ReportError;
+use aquamilr_viewer::ViewError;
+use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 
 /// Simulator and controller stack for AquaMILR, the cable-driven snake robot that swims on the
 /// water through a lattice of posts.
@@ -52,7 +56,8 @@ enum Command {
     Keys(keys::KeysArgs),
 }
 
-/// An error the user caused (bad input): exit code 2. Anything else exits with 1.
+/// An error the user caused (bad input): exit code 2, unless what failed is an output that
+/// could not be written ([`exit_code`]). Anything else exits with 1.
 #[derive(Debug)]
 pub struct UsageError(pub anyhow::Error);
 
@@ -64,8 +69,48 @@ impl std::fmt::Display for UsageError {
 
 impl std::error::Error for UsageError {}
 
+/// Whether `error` is an output that could not be written, in whatever error it is wrapped.
+fn unwritable_output(error: &(dyn std::error::Error + 'static)) -> bool {
+    if let Some(usage) = error.downcast_ref::<UsageError>() {
+        return usage.0.chain().any(unwritable_output);
+    }
+    if let Some(io) = error.downcast_ref::<IoError>() {
+        return io.is_unwritable_output();
+    }
+    if let Some(report) = error.downcast_ref::<ReportError>() {
+        return report.is_unwritable_output();
+    }
+    if let Some(view) = error.downcast_ref::<ViewError>() {
+        return view.is_unwritable_output();
+    }
+    false
+}
+
+/// The one exit-code rule of every command (docs/cli.md): 2 when the input was refused before
+/// anything ran and nothing was written (an option, a file, a key, a folder another process
+/// holds: the user can fix it); 1 when the command ran and failed, and always when an output
+/// could not be written (a full disk, a read-only or missing folder, no permission), however
+/// early: the same folder may be writable a minute later, and a write can fail only once work is
+/// done, so its code does not depend on when it failed.
+fn exit_code(error: &anyhow::Error) -> u8 {
+    if error.chain().any(unwritable_output) {
+        1
+    } else if error.downcast_ref::<UsageError>().is_some() {
+        2
+    } else {
+        1
+    }
+}
+
+/// `command` and every subcommand taking `-1` as a value, so that `--seed -1` is refused by
+/// the option's own parser, naming the option, instead of as an unknown flag.
+fn with_negative_numbers(command: clap::Command) -> clap::Command {
+    command.allow_negative_numbers(true).mut_subcommands(with_negative_numbers)
+}
+
 fn main() -> ExitCode {
-    let cli = Cli::parse();
+    let matches = with_negative_numbers(Cli::command()).get_matches();
+    let cli = Cli::from_arg_matches(&matches).unwrap_or_else(|error| error.exit());
     let outcome = match cli.command {
         Command::Run(args) => run::run(args),
         Command::Sweep(args) => sweep::run(args),
@@ -83,7 +128,7 @@ fn main() -> ExitCode {
         Ok(()) => ExitCode::SUCCESS,
         Err(error) => {
             eprintln!("error: {error:#}");
-            if error.downcast_ref::<UsageError>().is_some() { ExitCode::from(2) } else { ExitCode::from(1) }
+            ExitCode::from(exit_code(&error))
         }
     }
 }

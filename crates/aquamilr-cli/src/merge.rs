@@ -2,6 +2,7 @@
 
 use std::path::PathBuf;
 
+use aquamilr_files::FolderLock;
 use aquamilr_files::sweep_files::{SweepCost, merge, recorded_cost, write_outputs};
 use clap::Args;
 
@@ -20,7 +21,11 @@ pub struct MergeArgs {
 
 /// Merges the shards.
 pub fn run(args: MergeArgs) -> anyhow::Result<()> {
-    let (plan, records) = merge(&args.shards, &args.out).map_err(|e| UsageError(e.into()))?;
+    // Every shard is read and checked before the merged folder is made, then held to the end.
+    let merged = merge(&args.shards, &args.out).map_err(|e| UsageError(e.into()))?;
+    let folder = FolderLock::acquire(&args.out).map_err(|e| UsageError(e.into()))?;
+    merged.write(&folder).map_err(|e| UsageError(e.into()))?;
+    let (plan, records) = (&merged.plan, &merged.records);
     // The merged folder cost what its shards cost together (wall times summed: CPU-side cost,
     // not the array's elapsed time).
     let cost =
@@ -30,7 +35,8 @@ pub fn run(args: MergeArgs) -> anyhow::Result<()> {
             simulated_s: sum.simulated_s + shard.simulated_s,
             jobs: sum.jobs.max(shard.jobs),
         });
-    write_outputs(&args.out, &plan, &records, &cost)?;
+    write_outputs(&args.out, plan, records, &cost)?;
+    drop(folder);
     println!(
         "{}: {} shards, {} trials -> {}",
         plan.definition.name,

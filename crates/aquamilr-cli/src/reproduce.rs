@@ -8,7 +8,9 @@
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
+use aquamilr_files::FolderLock;
 use aquamilr_files::body_table::sweep_body;
+use aquamilr_files::bounded_read::{self, read_text};
 use aquamilr_files::sweep_files::load_plan;
 use aquamilr_report::paper_report::{
     Calibrated, CommandedShape, ExperimentReport, ModelReport, RunCost, read_previous, report_markdown,
@@ -23,16 +25,19 @@ use aquamilr_sweep::{Plan, describe};
 use clap::Args;
 
 use crate::UsageError;
+use crate::counts;
 use crate::sweep::{default_jobs, execute};
 
 /// Arguments of `aquamilr reproduce`.
 #[derive(Args)]
 pub struct ReproduceArgs {
     /// Trials per configuration.
-    #[arg(long, default_value_t = 30)]
+    #[arg(long, default_value_t = 30, value_parser = counts::sweep_trials,
+          help = counts::help("Trials per configuration", counts::SWEEP_TRIALS, "[default: 30]"))]
     trials: usize,
     /// Worker threads [default: every core].
-    #[arg(long)]
+    #[arg(long, value_parser = counts::jobs,
+          help = counts::help("Worker threads", counts::JOBS, "[default: every core]"))]
     jobs: Option<usize>,
     /// Output folder (the calibrated model's experiments go to OUT/calibrated/).
     #[arg(long, default_value = "results/paper")]
@@ -161,9 +166,6 @@ fn calibrated_plans(args: &ReproduceArgs, plans: &[Plan]) -> anyhow::Result<Opti
 /// Runs the reproduction.
 pub fn run(args: ReproduceArgs) -> anyhow::Result<()> {
     let jobs = args.jobs.unwrap_or_else(default_jobs);
-    if jobs == 0 || args.trials == 0 {
-        return Err(UsageError(anyhow::anyhow!("--jobs and --trials must be at least 1")).into());
-    }
     // Every sweep, and the calibrated overlay on each, is validated before any trial runs.
     let plans = EXPERIMENTS
         .iter()
@@ -171,6 +173,9 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<()> {
         .collect::<Result<Vec<_>, _>>()
         .map_err(|e| UsageError(e.into()))?;
     let calibrated = calibrated_plans(&args, &plans)?;
+    // Held to the end: one reproduction per output folder (each experiment folder is held as
+    // its sweep runs, too).
+    let folder = FolderLock::acquire(&args.out).map_err(|e| UsageError(e.into()))?;
     let started = Instant::now();
     let mut totals =
         (RunCost { jobs, trials: 0, wall_time_s: 0.0, simulated_s: 0.0 }, 0usize, Comparison::default());
@@ -183,9 +188,15 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<()> {
         None => None,
     };
     let (cost, ran, comparison) = totals;
-    let notes = std::fs::read_to_string(args.sweeps.join("REPORT_NOTES.md")).unwrap_or_default();
+    let notes_file = args.sweeps.join("REPORT_NOTES.md");
+    let notes = if notes_file.exists() {
+        read_text(&notes_file, bounded_read::DOCUMENT).map_err(|e| UsageError(e.into()))?
+    } else {
+        String::new()
+    };
     let markdown = report_markdown(&default, calibrated.as_ref().map(|(m, a)| (m, a)), &cost, notes.trim());
     write_report(&args.out, &markdown)?;
+    drop(folder);
     let wall_s = started.elapsed().as_secs_f64();
     let models =
         if calibrated.is_some() { "the default and the calibrated model" } else { "the default model" };

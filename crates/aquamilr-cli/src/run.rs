@@ -3,7 +3,8 @@
 use std::path::PathBuf;
 
 use anyhow::Context;
-use aquamilr_files::{CsvTable, Override, TrialFile, TrialFiles, load_scenario, summary_line, trajectory};
+use aquamilr_files::trajectory::{Layout, TickTable};
+use aquamilr_files::{Override, TrialFile, TrialFiles, load_scenario, summary_line, trajectory};
 use aquamilr_report::trial_svg;
 use aquamilr_sim::{Model, TickRecord, run_trial};
 use aquamilr_viewer::{TRIAL_PAGE, replay_html, trial_replay};
@@ -50,8 +51,9 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
     });
     let report = TrialFile::new(&loaded.scenario, &result);
     let trajectory_csv = trajectory::to_csv(&ticks);
-    // The replay reads the CSV just written, exactly as `aquamilr view` reads it from disk.
-    let table = CsvTable::from_bytes(&out.join("trajectory.csv"), &trajectory_csv)?;
+    // The replay reads trajectory.csv's own cells from the ticks in memory: what `aquamilr view`
+    // reads from the file, without formatting and parsing them again.
+    let table = TickTable::new(&out.join("trajectory.csv"), &ticks, Layout::Trajectory);
     let replay = trial_replay(&report, &out.join("trial.json"), &table)
         .with_context(|| format!("drawing {}", out.join(TRIAL_PAGE).display()))?;
     let files = TrialFiles {

@@ -11,6 +11,7 @@ use aquamilr_files::write_atomically;
 use clap::Args;
 
 use crate::UsageError;
+use crate::counts;
 
 /// Arguments of `aquamilr slurm`.
 #[derive(Args)]
@@ -18,7 +19,8 @@ pub struct SlurmArgs {
     /// Sweep file (JSON).
     sweep: PathBuf,
     /// Number of shards: array tasks 0..N-1.
-    #[arg(long)]
+    #[arg(long, value_parser = counts::shards,
+          help = counts::help("Number of shards: array tasks 0..N-1", counts::SHARDS, ""))]
     shards: usize,
     /// Slurm partition [default: the cluster's].
     #[arg(long)]
@@ -27,10 +29,12 @@ pub struct SlurmArgs {
     #[arg(long, default_value = "04:00:00")]
     time: String,
     /// CPUs per task (each shard runs as many worker threads).
-    #[arg(long, default_value_t = 2)]
+    #[arg(long, default_value_t = 2, value_parser = counts::jobs,
+          help = counts::help("CPUs per task (each shard runs as many worker threads)", counts::JOBS, "[default: 2]"))]
     cpus_per_task: usize,
     /// Trials per configuration [default: the sweep file's].
-    #[arg(long)]
+    #[arg(long, value_parser = counts::sweep_trials,
+          help = counts::help("Trials per configuration", counts::SWEEP_TRIALS, "[default: the sweep file's]"))]
     trials: Option<usize>,
     /// Output folder [default: results/slurm/<sweep name>].
     #[arg(long)]
@@ -62,12 +66,6 @@ fn sbatch(args: &[&str]) -> anyhow::Result<String> {
 /// Writes (and maybe submits) the batch scripts.
 pub fn run(args: SlurmArgs) -> anyhow::Result<()> {
     let usage = |message: String| anyhow::Error::new(UsageError(anyhow::anyhow!(message)));
-    if args.shards == 0 {
-        return Err(usage("--shards 0 is out of range: allowed >= 1".into()));
-    }
-    if args.cpus_per_task == 0 {
-        return Err(usage("--cpus-per-task 0 is out of range: allowed >= 1".into()));
-    }
     if !valid_time(&args.time) {
         return Err(usage(format!("--time {:?}: expected HH:MM:SS", args.time)));
     }
@@ -89,7 +87,8 @@ pub fn run(args: SlurmArgs) -> anyhow::Result<()> {
         trials: args.trials,
     };
     let folder = out.join("slurm");
-    std::fs::create_dir_all(&folder).with_context(|| format!("creating {}", folder.display()))?;
+    std::fs::create_dir_all(&folder)
+        .map_err(|reason| aquamilr_files::IoError::Write { path: folder.clone(), reason })?;
     let (array, merge) = (folder.join("array.sbatch"), folder.join("merge.sbatch"));
     write_atomically(&array, job.array_script().as_bytes())?;
     write_atomically(&merge, job.merge_script().as_bytes())?;

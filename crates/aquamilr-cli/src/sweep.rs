@@ -7,12 +7,14 @@ use std::sync::Mutex;
 use std::time::Instant;
 
 use anyhow::Context;
-use aquamilr_files::sweep_files::{Journal, SweepCost, load_plan, recorded_cost, write_outputs};
+use aquamilr_files::FolderLock;
+use aquamilr_files::sweep_files::{CostLedger, Journal, SweepCost, load_plan, read_journal, write_outputs};
 use aquamilr_sim::TickRecord;
-use aquamilr_sweep::{Plan, Shard, TrialRecord, TrialSink};
+use aquamilr_sweep::{Plan, Shard, TrialRecord, TrialSink, check_starts};
 use clap::Args;
 
 use crate::UsageError;
+use crate::counts;
 use crate::progress::Progress;
 
 /// Arguments of `aquamilr sweep`.
@@ -21,10 +23,12 @@ pub struct SweepArgs {
     /// Sweep file (JSON); see scenarios/sweeps/.
     sweep: PathBuf,
     /// Trials per configuration [default: the sweep file's].
-    #[arg(long)]
+    #[arg(long, value_parser = counts::sweep_trials,
+          help = counts::help("Trials per configuration", counts::SWEEP_TRIALS, "[default: the sweep file's]"))]
     trials: Option<usize>,
     /// Worker threads [default: every core].
-    #[arg(long)]
+    #[arg(long, value_parser = counts::jobs,
+          help = counts::help("Worker threads", counts::JOBS, "[default: every core]"))]
     jobs: Option<usize>,
     /// Sweep seed [default: the sweep file's].
     #[arg(long)]
@@ -38,9 +42,10 @@ pub struct SweepArgs {
     shard: Option<String>,
 }
 
-/// The default number of worker threads: every core.
+/// The default number of worker threads: every core (at most [`aquamilr_sweep::limits::JOBS`]).
 pub fn default_jobs() -> usize {
-    std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1)
+    let cores = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
+    cores.min(aquamilr_sweep::limits::JOBS.high as usize)
 }
 
 /// Runs a sweep file.
@@ -57,9 +62,6 @@ pub fn run(args: SweepArgs) -> anyhow::Result<()> {
         }
     });
     let jobs = args.jobs.unwrap_or_else(default_jobs);
-    if jobs == 0 {
-        return Err(UsageError(anyhow::anyhow!("--jobs 0 is out of range: allowed >= 1")).into());
-    }
     let report = execute(&plan, &out, jobs)?;
     println!(
         "{}: {} trials in {:.1} s ({} run now) -> {}",
@@ -88,6 +90,7 @@ pub struct Execution {
 
 struct JournalSink<'a> {
     journal: Journal,
+    ledger: CostLedger,
     progress: &'a Progress,
     new: Mutex<Vec<TrialRecord>>,
 }
@@ -97,6 +100,7 @@ impl TrialSink for JournalSink<'_> {
 
     fn finished(&self, record: &TrialRecord, trajectory: Option<&[TickRecord]>) -> Result<bool, Self::Error> {
         self.journal.append(record, trajectory)?;
+        self.ledger.add(record)?;
         self.progress.finished(record.outcome.name());
         self.new.lock().expect("records lock").push(record.clone());
         Ok(true)
@@ -104,34 +108,33 @@ impl TrialSink for JournalSink<'_> {
 }
 
 /// Runs the pending trials of `plan` into `out` (resuming from its journal) and writes the
-/// sorted outputs.
+/// sorted outputs. Every pending trial's start is drawn first, before anything is written (a
+/// configuration the robot cannot start in is refused as bad input); then the folder is held
+/// ([`FolderLock`]) until the outputs are written.
 pub fn execute(plan: &Plan, out: &Path, jobs: usize) -> anyhow::Result<Execution> {
     let started = Instant::now();
-    let (journal, done) = Journal::open(out, plan).map_err(|e| UsageError(e.into()))?;
-    let before = if done.is_empty() { SweepCost::default() } else { recorded_cost(out) };
+    let usage = |error: aquamilr_files::IoError| UsageError(error.into());
+    // What the folder already holds, read only (a folder of another sweep is refused below).
+    let journalled = read_journal(out).unwrap_or_default();
+    let finished: BTreeSet<(usize, usize)> = journalled.iter().map(|r| (r.configuration, r.trial)).collect();
+    check_starts(plan, jobs, &finished).map_err(|e| UsageError(e.into()))?;
+    let folder = FolderLock::acquire(out).map_err(usage)?;
+    let (journal, done) = Journal::open(&folder, plan).map_err(usage)?;
+    let ledger = CostLedger::open(&folder, &done, jobs);
     let total = plan.pairs().len();
     let outcomes: Vec<String> = done.iter().map(|r| r.outcome.name().to_string()).collect();
     let progress = Progress::new(&plan.definition.name, total, &outcomes);
     let finished: BTreeSet<(usize, usize)> = done.iter().map(|r| (r.configuration, r.trial)).collect();
-    let sink = JournalSink { journal, progress: &progress, new: Mutex::new(Vec::new()) };
+    let sink = JournalSink { journal, ledger, progress: &progress, new: Mutex::new(Vec::new()) };
     aquamilr_sweep::run(plan, jobs, &finished, &sink)
         .with_context(|| format!("sweep {}", plan.definition.name))?;
     progress.finish();
+    let cost = sink.ledger.cost();
     let new = sink.new.into_inner().expect("records lock");
     let ran = new.len();
-    let simulated_s: f64 = new.iter().map(|r| r.duration_s).sum();
     let records = aquamilr_sweep::record::sorted(done.into_iter().chain(new).collect());
     let wall_time_s = started.elapsed().as_secs_f64();
-    let cost = if ran == 0 {
-        before
-    } else {
-        SweepCost {
-            trials_run: before.trials_run + ran,
-            wall_time_s: before.wall_time_s + wall_time_s,
-            simulated_s: before.simulated_s + simulated_s,
-            jobs,
-        }
-    };
     write_outputs(out, plan, &records, &cost).with_context(|| format!("writing {}", out.display()))?;
+    drop(folder);
     Ok(Execution { total, ran, wall_time_s, records, cost })
 }

@@ -8,11 +8,13 @@
 use std::path::PathBuf;
 
 use aquamilr_control::dynamixel::RobotConfig;
+use aquamilr_files::bounded_read::{self, read_text};
 use aquamilr_files::{Override, load_scenario};
 use aquamilr_validate::{Baseline, Options, Validation, Verdict, validate};
 use clap::{Args, ValueEnum};
 
 use crate::UsageError;
+use crate::counts;
 use crate::sweep::default_jobs;
 
 /// Arguments of `aquamilr validate`.
@@ -25,13 +27,15 @@ pub struct ValidateArgs {
     #[arg(long)]
     robot: Option<PathBuf>,
     /// Simulated trials.
-    #[arg(long, default_value_t = 20)]
+    #[arg(long, default_value_t = 20, value_parser = counts::validate_trials,
+          help = counts::help("Simulated trials", counts::VALIDATE_TRIALS, "[default: 20]"))]
     trials: u64,
     /// Seed of the first trial; trial k uses seed + k, as `aquamilr run --seed`.
     #[arg(long, default_value_t = 1)]
     seed: u64,
     /// Worker threads [default: every core]; the result does not depend on it.
-    #[arg(long)]
+    #[arg(long, value_parser = counts::jobs,
+          help = counts::help("Worker threads; the result does not depend on it", counts::JOBS, "[default: every core]"))]
     jobs: Option<usize>,
     /// What a feedback controller's traversal rate is compared with: the same scenario at
     /// fixed G (feedback off, the base G, the same seeds), or nothing.
@@ -66,8 +70,8 @@ fn usage(message: String) -> anyhow::Error {
 fn robot(args: &ValidateArgs) -> anyhow::Result<(RobotConfig, String)> {
     match &args.robot {
         Some(path) => {
-            let text = std::fs::read_to_string(path)
-                .map_err(|error| usage(format!("cannot read the robot file {}: {error}", path.display())))?;
+            let text = read_text(path, bounded_read::DOCUMENT)
+                .map_err(|error| usage(format!("the robot file: {error}")))?;
             let robot = RobotConfig::from_json(&text)
                 .map_err(|error| usage(format!("robot file {}: {error}", path.display())))?;
             Ok((robot, path.display().to_string()))

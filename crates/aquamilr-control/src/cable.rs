@@ -71,31 +71,43 @@ impl<T> CablePair<T> {
 ///
 /// `L_left(alpha) = 2 sqrt(Lc^2 + Lj^2) cos(-alpha/2 + atan(Lc/Lj))`, and `L_right` with `+alpha/2`.
 /// Positive alpha bends the body to its right, so the left cable is then the longer one.
+///
+/// Built by [`CableGeometry::new`], which computes the two quantities every length and lever
+/// needs once (they were an `atan2` and a `hypot` per call, in the physics step's hot path).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CableGeometry {
     /// Lc: lateral offset of a cable anchor from the body axis, m.
     pub lc_m: f64,
     /// Lj: axial distance from the joint pin to a cable anchor, m.
     pub lj_m: f64,
+    /// `sqrt(Lc^2 + Lj^2)`, m.
+    half_span_m: f64,
+    /// `atan(Lc / Lj)`, rad.
+    anchor_angle_rad: f64,
 }
 
 impl Default for CableGeometry {
     /// The lab control code's geometry: `2 sqrt(Lc^2+Lj^2)` = 8988.36 ticks of 0.0073 mm and
     /// `atan(Lc/Lj)` = 0.7328 rad, i.e. Lc = 21.95 mm, Lj = 24.38 mm.
     fn default() -> Self {
-        Self { lc_m: 0.021_95, lj_m: 0.024_38 }
+        Self::new(0.021_95, 0.024_38)
     }
 }
 
 impl CableGeometry {
+    /// The geometry of anchors `lc_m` off the axis and `lj_m` from the pin, m.
+    pub fn new(lc_m: f64, lj_m: f64) -> Self {
+        Self { lc_m, lj_m, half_span_m: lc_m.hypot(lj_m), anchor_angle_rad: lc_m.atan2(lj_m) }
+    }
+
     /// `sqrt(Lc^2 + Lj^2)`, m.
     pub fn half_span_m(&self) -> f64 {
-        self.lc_m.hypot(self.lj_m)
+        self.half_span_m
     }
 
     /// `atan(Lc / Lj)`, rad.
     pub fn anchor_angle_rad(&self) -> f64 {
-        self.lc_m.atan2(self.lj_m)
+        self.anchor_angle_rad
     }
 
     /// The bend beyond which eq. 2 stops being monotonic, `2 atan(Lc/Lj)` (about 84 deg), rad.

@@ -160,8 +160,10 @@ impl Default for Compliance {
 #[serde(default, deny_unknown_fields)]
 #[schemars(extend("x-never-free" = "the control loop is the lab code's, not a physical unknown"))]
 pub struct Control {
-    /// Control rate, Hz (lab code: 20).
-    #[schemars(extend("x-range" = "(0, 1000]", "x-unit" = "Hz"))]
+    /// Control rate, Hz (lab code: 20). At least 1 Hz (a slower loop is not a controller, and
+    /// each tick's physics steps grow as 1/rate); with `trial.max_time_s` at most 100,000 ticks
+    /// a trial (the simulator's cost rule).
+    #[schemars(extend("x-range" = "[1, 1000]", "x-unit" = "Hz"))]
     pub rate_hz: f64,
 }
 
@@ -217,7 +219,7 @@ impl Default for Cable {
 impl Cable {
     /// The cable geometry in metres.
     pub fn geometry(&self) -> CableGeometry {
-        CableGeometry { lc_m: self.lc_mm * 1e-3, lj_m: self.lj_mm * 1e-3 }
+        CableGeometry::new(self.lc_mm * 1e-3, self.lj_mm * 1e-3)
     }
 }
 

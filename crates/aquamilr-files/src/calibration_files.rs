@@ -1,5 +1,5 @@
 //! A calibration's files: the calibration file with its base scenarios and robot-trial folders
-//! in; in the output folder, the calibration's identity (`definition.json`), the journal of
+//! in; in the output folder (held by one process, [`FolderLock`]), the calibration's identity (`definition.json`), the journal of
 //! finished evaluations (`journal.jsonl`, one line each, flushed as each finishes) and, at the
 //! end, `best.json`, `history.csv`, the objective figure and `report.md`.
 
@@ -16,6 +16,7 @@ use serde_json::Value;
 use crate::CsvTable;
 use crate::body_table::{table_shape, table_shape_until};
 use crate::error::IoError;
+use crate::folder_lock::FolderLock;
 use crate::jsonl::JsonLines;
 use crate::run_file::RunFile;
 use crate::scenario_file::{load_scenario, read_json};
@@ -26,6 +27,9 @@ use crate::trial_output::{TrialFile, read_typed, write_atomically};
 pub const JOURNAL: &str = "journal.jsonl";
 /// The calibration a folder belongs to.
 pub const DEFINITION: &str = "definition.json";
+/// The most robot trials one target's folder may hold: each is simulated again at every
+/// evaluation of the calibration, so 1000 trials make an evaluation of 1000 trials.
+pub const MAX_ROBOT_TRIALS: usize = 1000;
 /// A hardware run's head track in its trial folder: `t_s,head_x_m,head_y_m` (video tracking).
 pub const HEAD_TRACKING: &str = "head_tracking.csv";
 
@@ -72,6 +76,15 @@ pub fn read_robot_trials(dir: &Path) -> Result<Vec<RobotTrial>, IoError> {
     let entries =
         std::fs::read_dir(dir).map_err(|reason| IoError::Read { path: dir.to_path_buf(), reason })?;
     let mut folders: Vec<PathBuf> = entries.flatten().map(|e| e.path()).filter(|p| p.is_dir()).collect();
+    if folders.len() > MAX_ROBOT_TRIALS {
+        return Err(invalid(
+            dir,
+            format!(
+                "{} trial folders: allowed at most {MAX_ROBOT_TRIALS} (every trial is simulated again at every evaluation)",
+                folders.len()
+            ),
+        ));
+    }
     folders.sort();
     let mut trials = Vec::new();
     for folder in folders {
@@ -222,11 +235,14 @@ pub struct CalibrationJournal {
 }
 
 impl CalibrationJournal {
-    /// Opens (or starts) the calibration folder `dir` for `calibration`: refuses a folder of
-    /// another calibration or of another model, drops a torn last line, and returns the journal
-    /// with the evaluations already finished.
-    pub fn open(dir: &Path, calibration: &Calibration) -> Result<(Self, Vec<EvaluationRecord>), IoError> {
-        std::fs::create_dir_all(dir).map_err(|reason| IoError::Write { path: dir.to_path_buf(), reason })?;
+    /// Opens (or starts) the held calibration folder for `calibration`: refuses a folder of
+    /// another calibration or of another model (writing nothing into it), drops a torn last
+    /// line, and returns the journal with the evaluations already finished.
+    pub fn open(
+        folder: &FolderLock,
+        calibration: &Calibration,
+    ) -> Result<(Self, Vec<EvaluationRecord>), IoError> {
+        let dir = folder.dir();
         let wanted = CalibrationIdentity::of(calibration);
         let definition_path = dir.join(DEFINITION);
         if definition_path.exists() {

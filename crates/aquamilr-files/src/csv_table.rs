@@ -8,6 +8,49 @@ use serde_json::Value;
 use crate::error::IoError;
 use crate::sweep_manifest::Setting;
 
+/// Cells found by column name: a CSV file read whole ([`CsvTable`]), or a trial's ticks seen
+/// through trajectory.csv's own columns before they are written
+/// ([`crate::trajectory::TickTable`]), so a page drawn from memory is the page drawn from the
+/// file.
+pub trait Table {
+    /// The file the cells are (or will be) in, for messages.
+    fn path(&self) -> &Path;
+    /// The number of records.
+    fn len(&self) -> usize;
+    /// Whether there is no record.
+    fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+    /// The position of column `name`, or an error naming the file and the column.
+    fn column(&self, name: &str) -> Result<usize, IoError>;
+    /// A cell as a number; NaN when empty or not a number.
+    fn number(&self, row: usize, column: usize) -> f64;
+    /// The text of a cell ("" when empty).
+    fn text(&self, row: usize, column: usize) -> std::borrow::Cow<'_, str>;
+}
+
+impl Table for CsvTable {
+    fn path(&self) -> &Path {
+        &self.path
+    }
+
+    fn len(&self) -> usize {
+        CsvTable::len(self)
+    }
+
+    fn column(&self, name: &str) -> Result<usize, IoError> {
+        CsvTable::column(self, name)
+    }
+
+    fn number(&self, row: usize, column: usize) -> f64 {
+        CsvTable::number(self, row, column)
+    }
+
+    fn text(&self, row: usize, column: usize) -> std::borrow::Cow<'_, str> {
+        std::borrow::Cow::Borrowed(CsvTable::text(self, row, column))
+    }
+}
+
 /// A CSV file in memory.
 pub struct CsvTable {
     /// The file, for messages.
@@ -25,10 +68,10 @@ pub fn malformed(path: &Path, message: impl Into<String>) -> IoError {
 }
 
 impl CsvTable {
-    /// Reads the file at `path` (a header line, then records).
+    /// Reads the file at `path` (a header line, then records): a regular file of at most
+    /// [`crate::bounded_read::TABLE`].
     pub fn read(path: &Path) -> Result<Self, IoError> {
-        let bytes =
-            std::fs::read(path).map_err(|reason| IoError::Read { path: path.to_path_buf(), reason })?;
+        let bytes = crate::bounded_read::read_bytes(path, crate::bounded_read::TABLE)?;
         Self::from_bytes(path, &bytes)
     }
 

@@ -1,9 +1,12 @@
 //! An append-only journal of JSON lines: each record written and flushed as one line the moment
-//! it is finished; on opening, the complete lines are read back and a torn last line (a kill
-//! mid-write) is cut off, so the next record starts on a fresh line.
+//! it is finished, through a file opened in append mode (every write lands at the end, whatever
+//! else holds the file); on opening, the complete lines are read back and a torn last line (a
+//! kill mid-write) is cut off, so the next record starts on a fresh line. A journal is read only
+//! if it is a regular file, and never past [`bounded_read::TABLE`]. The folder it lies in is
+//! held by its writer ([`crate::FolderLock`]), so no two processes append to one journal.
 
 use std::fs::{File, OpenOptions};
-use std::io::{BufRead, BufReader, Seek, SeekFrom, Write};
+use std::io::{BufRead, BufReader, Read, Write};
 use std::marker::PhantomData;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
@@ -11,6 +14,7 @@ use std::sync::Mutex;
 use serde::Serialize;
 use serde::de::DeserializeOwned;
 
+use crate::bounded_read;
 use crate::error::IoError;
 
 /// A journal of `T`s, one JSON line each, open for appending from any thread.
@@ -26,12 +30,24 @@ impl<T: Serialize + DeserializeOwned> JsonLines<T> {
     fn read_prefix(path: &Path) -> Result<(Vec<T>, u64), IoError> {
         let read_error = |reason| IoError::Read { path: path.to_path_buf(), reason };
         let (mut records, mut good_bytes) = (Vec::new(), 0u64);
-        let file = match File::open(path) {
+        let file = match bounded_read::open_regular(path) {
             Ok(file) => file,
-            Err(error) if error.kind() == std::io::ErrorKind::NotFound => return Ok((records, 0)),
-            Err(reason) => return Err(read_error(reason)),
+            Err(IoError::Read { reason, .. }) if reason.kind() == std::io::ErrorKind::NotFound => {
+                return Ok((records, 0));
+            }
+            Err(error) => return Err(error),
         };
-        let mut reader = BufReader::new(file);
+        let size = file.metadata().map(|m| m.len()).unwrap_or(0);
+        let limit = bounded_read::TABLE;
+        if size > limit.bytes {
+            return Err(IoError::TooLarge {
+                path: path.to_path_buf(),
+                what: limit.what,
+                limit_mib: limit.bytes >> 20,
+                reason: limit.reason,
+            });
+        }
+        let mut reader = BufReader::new(file.take(limit.bytes));
         let mut line = String::new();
         loop {
             line.clear();
@@ -58,15 +74,9 @@ impl<T: Serialize + DeserializeOwned> JsonLines<T> {
     pub fn open(path: &Path) -> Result<(Self, Vec<T>), IoError> {
         let write_error = |reason| IoError::Write { path: path.to_path_buf(), reason };
         let (records, good_bytes) = Self::read_prefix(path)?;
-        let mut file = OpenOptions::new()
-            .create(true)
-            .read(true)
-            .write(true)
-            .truncate(false)
-            .open(path)
-            .map_err(write_error)?;
+        let file = OpenOptions::new().create(true).append(true).open(path).map_err(write_error)?;
+        // Cut off a torn or unparsable tail; appends then start on a fresh line.
         file.set_len(good_bytes).map_err(write_error)?;
-        file.seek(SeekFrom::End(0)).map_err(write_error)?;
         Ok((Self { file: Mutex::new(file), path: path.to_path_buf(), kind: PhantomData }, records))
     }
 
@@ -97,5 +107,17 @@ mod tests {
         assert_eq!(std::fs::read_to_string(&path).unwrap(), "[1,2]\n[3,4]\n[6,7]\n");
         let (_, records) = JsonLines::<Vec<u32>>::open(&path).unwrap();
         assert_eq!(records.len(), 3);
+    }
+
+    #[test]
+    fn appends_land_at_the_end_whoever_else_holds_the_file() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("journal.jsonl");
+        let (first, _) = JsonLines::<u32>::open(&path).unwrap();
+        let (second, _) = JsonLines::<u32>::open(&path).unwrap();
+        first.append(&1).unwrap();
+        second.append(&2).unwrap();
+        first.append(&3).unwrap();
+        assert_eq!(std::fs::read_to_string(&path).unwrap(), "1\n2\n3\n");
     }
 }

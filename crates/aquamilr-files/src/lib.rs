@@ -6,7 +6,9 @@
 //! It holds no physics and draws nothing: `aquamilr-sim` and `aquamilr-sweep` produce typed
 //! records, this crate writes and reads them (`aquamilr-report` draws figures and reports,
 //! `aquamilr-viewer` the replay pages). Files are written through a temporary name and a
-//! rename, so an interrupted run leaves no half-written file behind.
+//! rename, so an interrupted or failed write leaves no half-written file behind; files are read
+//! only if they are regular files, and never past a bound ([`bounded_read`]); an output folder
+//! is held by one process at a time ([`FolderLock`]).
 //!
 //! ```
 //! use aquamilr_files::{Override, trajectory};
@@ -19,9 +21,12 @@
 //! ```
 
 pub mod body_table;
+pub mod bounded_read;
 pub mod calibration_files;
 pub mod csv_table;
 pub mod error;
+pub mod float_text;
+pub mod folder_lock;
 pub mod jsonl;
 pub mod run_file;
 pub mod scenario_file;
@@ -33,6 +38,7 @@ pub mod trial_output;
 
 pub use csv_table::CsvTable;
 pub use error::IoError;
+pub use folder_lock::FolderLock;
 pub use run_file::{RunEnd, RunFile, RunMode};
 pub use scenario_file::{LoadedScenario, Override, load_scenario, read_json, read_posts};
 pub use trial_output::{TrialFile, TrialFiles, read_typed, summary_line, write_atomically};

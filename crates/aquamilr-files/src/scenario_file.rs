@@ -7,6 +7,7 @@ use aquamilr_keys::Key;
 use aquamilr_sim::{Scenario, ValidScenario};
 use serde_json::Value;
 
+use crate::bounded_read;
 use crate::error::IoError;
 
 /// One `--set KEY=VALUE` override: a dotted key and a JSON value.
@@ -42,19 +43,44 @@ impl Override {
     }
 }
 
-/// Reads a JSON file.
+/// Reads a JSON file (a regular file of at most [`bounded_read::DOCUMENT`]).
 pub fn read_json(path: &Path) -> Result<Value, IoError> {
-    let text =
-        std::fs::read_to_string(path).map_err(|reason| IoError::Read { path: path.to_path_buf(), reason })?;
+    let text = bounded_read::read_text(path, bounded_read::DOCUMENT)?;
     serde_json::from_str(&text).map_err(|reason| IoError::Json { path: path.to_path_buf(), reason })
 }
 
-/// Reads post centres from a CSV file with a header and columns `x_m,y_m`.
+/// What a JSON value is, with its article, for messages ("an array").
+pub fn json_kind(value: &Value) -> &'static str {
+    match value {
+        Value::Null => "null",
+        Value::Bool(_) => "a boolean",
+        Value::Number(_) => "a number",
+        Value::String(_) => "a string",
+        Value::Array(_) => "an array",
+        Value::Object(_) => "an object",
+    }
+}
+
+/// Refuses a scenario document that is not a JSON object, before any `--set` is applied to it.
+fn check_object(document: &Value, path: &Path) -> Result<(), IoError> {
+    if document.is_object() {
+        return Ok(());
+    }
+    Err(IoError::Format {
+        path: path.to_path_buf(),
+        message: format!(
+            "a scenario is a JSON object of sections, e.g. {{\"gait\": {{\"amplitude_deg\": 40}}}}; this file holds {}",
+            json_kind(document)
+        ),
+    })
+}
+
+/// Reads post centres from a CSV file with a header and columns `x_m,y_m` (a regular file of
+/// at most [`bounded_read::TABLE`]).
 pub fn read_posts(path: &Path) -> Result<Vec<[f64; 2]>, IoError> {
+    let bytes = bounded_read::read_bytes(path, bounded_read::TABLE)?;
     let mut reader =
-        csv::ReaderBuilder::new().trim(csv::Trim::All).comment(Some(b'#')).from_path(path).map_err(
-            |error| IoError::Posts { path: path.to_path_buf(), line: 0, message: error.to_string() },
-        )?;
+        csv::ReaderBuilder::new().trim(csv::Trim::All).comment(Some(b'#')).from_reader(bytes.as_slice());
     let headers = reader
         .headers()
         .map_err(|e| IoError::Posts { path: path.to_path_buf(), line: 1, message: e.to_string() })?
@@ -74,10 +100,10 @@ pub fn read_posts(path: &Path) -> Result<Vec<[f64; 2]>, IoError> {
     for record in reader.records() {
         let record = record.map_err(|e| IoError::Posts {
             path: path.to_path_buf(),
-            line: e.position().map_or(0, |p| p.line()),
+            line: e.position().map_or(1, |p| p.line()),
             message: e.to_string(),
         })?;
-        let line = record.position().map_or(0, |p| p.line());
+        let line = record.position().map_or(1, |p| p.line());
         let number = |index: usize, name: &str| -> Result<f64, IoError> {
             let field = record.get(index).unwrap_or("");
             field.parse::<f64>().ok().filter(|v| v.is_finite()).ok_or_else(|| IoError::Posts {
@@ -86,6 +112,16 @@ pub fn read_posts(path: &Path) -> Result<Vec<[f64; 2]>, IoError> {
                 message: format!("{name} = {field:?} is not a finite number"),
             })
         };
+        if posts.len() == aquamilr_sim::valid::MAX_POSTS {
+            return Err(IoError::Posts {
+                path: path.to_path_buf(),
+                line,
+                message: format!(
+                    "more than {} posts: a lattice holds at most that many",
+                    aquamilr_sim::valid::MAX_POSTS
+                ),
+            });
+        }
         posts.push([number(x, "x_m")?, number(y, "y_m")?]);
     }
     Ok(posts)
@@ -102,9 +138,11 @@ pub struct LoadedScenario {
 
 /// Loads `path`, applies `overrides` in order, reads `lattice.posts_file` (relative to the
 /// scenario file) into `lattice.posts`, names the scenario after the file if it has no name,
-/// and validates it.
+/// and validates it. A document that is not a JSON object is refused as the file's fault before
+/// any override touches it.
 pub fn load_scenario(path: &Path, overrides: &[Override]) -> Result<LoadedScenario, IoError> {
     let mut document = read_json(path)?;
+    check_object(&document, path)?;
     for set in overrides {
         set.apply(&mut document)?;
     }
@@ -114,6 +152,7 @@ pub fn load_scenario(path: &Path, overrides: &[Override]) -> Result<LoadedScenar
 /// As [`load_scenario`], for a document already in memory that came from `path`.
 pub fn resolve(mut document: Value, path: &Path) -> Result<LoadedScenario, IoError> {
     let invalid = |reason| IoError::Scenario { path: path.to_path_buf(), reason };
+    check_object(&document, path)?;
     if let Some(object) = document.as_object_mut()
         && !object.contains_key("name")
     {
@@ -123,7 +162,10 @@ pub fn resolve(mut document: Value, path: &Path) -> Result<LoadedScenario, IoErr
     let posts_file = document.pointer("/lattice/posts_file").and_then(Value::as_str).map(str::to_string);
     if let Some(file) = posts_file {
         let base = path.parent().unwrap_or(Path::new("."));
-        let posts = read_posts(&base.join(&file))?;
+        // The key names the problem: the file's own errors say which line, if any.
+        let posts = read_posts(&base.join(&file)).map_err(|error| {
+            invalid(aquamilr_sim::SimError::scenario("lattice.posts_file", format!("{file:?}: {error}")))
+        })?;
         let list: Vec<Value> = posts.iter().map(|p| serde_json::json!([p[0], p[1]])).collect();
         document["lattice"]["posts"] = Value::Array(list);
     }

@@ -1,9 +1,12 @@
-//! A sweep's files: the sweep file and its base scenario in; in the output folder, the
-//! definition fingerprint, the journal of finished trials (appended and flushed as each
-//! finishes, so nothing finished is lost), the trajectories kept for figures, and, when the
-//! sweep is complete, trials.csv, summary.csv, survival.csv and sweep.json.
+//! A sweep's files: the sweep file and its base scenario in; in the output folder (held by one
+//! process, [`FolderLock`]), the definition fingerprint, the journal of finished trials
+//! (appended and flushed as each finishes, so nothing finished is lost), the cost ledger, the
+//! trajectories kept for figures, and, when the sweep is complete, trials.csv, summary.csv,
+//! survival.csv and sweep.json.
 
 use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+use std::time::Instant;
 
 use aquamilr_keys::Key;
 use aquamilr_sim::{Outcome, Scenario, TickRecord};
@@ -12,6 +15,7 @@ use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
 use crate::error::IoError;
+use crate::folder_lock::FolderLock;
 use crate::jsonl::JsonLines;
 use crate::scenario_file::{load_scenario, read_json};
 use crate::trajectory;
@@ -21,6 +25,8 @@ use crate::trial_output::{read_typed, write_atomically};
 pub const JOURNAL: &str = "journal.jsonl";
 /// The definition a sweep folder belongs to.
 pub const DEFINITION: &str = "definition.json";
+/// The cost ledger of a sweep folder ([`CostLedger`]).
+pub const COST: &str = "cost.json";
 
 /// Reads a sweep file, applies `trials` and `seed` from the command line, loads its base
 /// scenario (relative to the sweep file) and expands the plan, validating every configuration
@@ -42,10 +48,22 @@ pub fn load_plan(path: &Path, trials: Option<usize>, seed: Option<u64>) -> Resul
     let base =
         load_scenario(&base_path, &[]).map_err(|e| invalid(format!("base = {:?}: {e}", definition.base)))?;
     let base_document = serde_json::to_value(&base.scenario).expect("a scenario always serializes");
-    Plan::new(definition, base_document).map_err(|e| invalid(e.to_string()))
+    Plan::new(definition, base_document).map_err(|error| match error {
+        // The command line's --trials, not the file's, when it was given.
+        aquamilr_sweep::SweepError::Definition { field, message } if field == "trials" && trials.is_some() => {
+            invalid(format!("--trials: {message}"))
+        }
+        other => invalid(other.to_string()),
+    })
 }
 
 fn serde_path_to_json(document: Value) -> Result<SweepDefinition, String> {
+    if !document.is_object() {
+        return Err(format!(
+            "a sweep file is a JSON object {{\"name\", \"base\", \"trials\", \"seed\", \"set\", \"grid\"}}; this file holds {}",
+            crate::scenario_file::json_kind(&document)
+        ));
+    }
     serde_path_to_error::deserialize(document).map_err(|error| {
         let key = error.path().to_string();
         format!("{key}: {}", error.into_inner())
@@ -210,7 +228,8 @@ pub(crate) fn difference<T: Serialize>(found: &T, wanted: &T) -> String {
 /// the figures): what [`clear`] removes.
 fn sweep_file(path: &Path) -> bool {
     let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-    [DEFINITION, JOURNAL, "trials.csv", "summary.csv", "survival.csv", "sweep.json"].contains(&name.as_str())
+    [DEFINITION, JOURNAL, COST, "trials.csv", "summary.csv", "survival.csv", "sweep.json"]
+        .contains(&name.as_str())
         || path.extension().is_some_and(|e| e == "svg" || e == "png")
 }
 
@@ -272,10 +291,22 @@ pub fn read_journal(dir: &Path) -> Result<Vec<TrialRecord>, IoError> {
     Ok(records)
 }
 
-/// Merges finished shard folders of one sweep into `out`, whose trials.csv, summary.csv and
-/// survival.csv are then those of the same sweep run on one machine. Refuses, naming the
-/// problem, folders of different sweeps, a duplicated or a missing shard, or an unfinished one.
-pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<(Plan, Vec<TrialRecord>), IoError> {
+/// Finished shard folders of one sweep, read and checked, ready to be written as one sweep
+/// folder ([`Merged::write`]).
+pub struct Merged {
+    /// The whole sweep's plan.
+    pub plan: Plan,
+    /// Every trial of the sweep, sorted.
+    pub records: Vec<TrialRecord>,
+    /// The kept trajectory of each configuration that has one: (configuration, the shard's file).
+    pub trajectories: Vec<(usize, PathBuf)>,
+}
+
+/// Reads and checks finished shard folders of one sweep, to be merged into `out` (named in
+/// messages; nothing is written): its trials.csv, summary.csv and survival.csv are then those
+/// of the same sweep run on one machine. Refuses, naming the problem, folders of different
+/// sweeps, a duplicated or a missing shard, or an unfinished one.
+pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Merged, IoError> {
     let refuse = |message: String| IoError::Sweep { path: out.to_path_buf(), message };
     if dirs.is_empty() {
         return Err(refuse("no shard folders given".into()));
@@ -354,25 +385,37 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<(Plan, Vec<TrialRecord>), I
     let mut plan = shards[0].1.clone();
     plan.shard = None;
     let records = aquamilr_sweep::record::sorted(records);
-    let (journal, previous) = Journal::open(out, &plan)?;
-    for record in records
-        .iter()
-        .filter(|r| !previous.iter().any(|p| (p.configuration, p.trial) == (r.configuration, r.trial)))
-    {
-        journal.append(record, None)?;
-    }
+    let mut trajectories = Vec::new();
     for configuration in 0..plan.configurations.len() {
         let first = shards
             .iter()
             .find(|(_, p)| p.shard.is_some_and(|s| s.holds(plan.configurations.len(), configuration, 0)));
         if let Some((dir, _)) = first {
             let from = trajectory_path(dir, configuration);
-            if let Ok(bytes) = std::fs::read(&from) {
-                write_atomically(&trajectory_path(out, configuration), &bytes)?;
+            if from.is_file() {
+                trajectories.push((configuration, from));
             }
         }
     }
-    Ok((plan, records))
+    Ok(Merged { plan, records, trajectories })
+}
+
+impl Merged {
+    /// Writes the merged sweep's journal and trajectories into the held folder (its CSVs and
+    /// sweep.json are [`write_outputs`]'s).
+    pub fn write(&self, folder: &FolderLock) -> Result<(), IoError> {
+        let (journal, previous) = Journal::open(folder, &self.plan)?;
+        let done: std::collections::BTreeSet<(usize, usize)> =
+            previous.iter().map(|p| (p.configuration, p.trial)).collect();
+        for record in self.records.iter().filter(|r| !done.contains(&(r.configuration, r.trial))) {
+            journal.append(record, None)?;
+        }
+        for (configuration, from) in &self.trajectories {
+            let bytes = crate::bounded_read::read_bytes(from, crate::bounded_read::TABLE)?;
+            write_trajectory(folder.dir(), *configuration, &bytes)?;
+        }
+        Ok(())
+    }
 }
 
 /// The journal of a sweep folder, open for appending.
@@ -382,12 +425,11 @@ pub struct Journal {
 }
 
 impl Journal {
-    /// Opens (or starts) the sweep folder `dir` for `plan`: refuses a folder holding another
-    /// sweep, drops a torn last journal line (a kill mid-write), and returns the journal with
-    /// the trials already finished.
-    pub fn open(dir: &Path, plan: &Plan) -> Result<(Self, Vec<TrialRecord>), IoError> {
-        let write_error = |reason| IoError::Write { path: dir.to_path_buf(), reason };
-        std::fs::create_dir_all(dir.join("trajectories")).map_err(write_error)?;
+    /// Opens (or starts) the held sweep folder for `plan`: refuses a folder holding another
+    /// sweep (writing nothing into it), drops a torn last journal line (a kill mid-write), and
+    /// returns the journal with the trials already finished.
+    pub fn open(folder: &FolderLock, plan: &Plan) -> Result<(Self, Vec<TrialRecord>), IoError> {
+        let dir = folder.dir();
         let wanted = SweepIdentity::of(plan);
         let definition_path = dir.join(DEFINITION);
         if definition_path.exists() {
@@ -418,7 +460,7 @@ impl Journal {
     /// its journal line, written and flushed at once.
     pub fn append(&self, record: &TrialRecord, ticks: Option<&[TickRecord]>) -> Result<(), IoError> {
         if let Some(ticks) = ticks {
-            write_atomically(&trajectory_path(&self.dir, record.configuration), &trajectory::to_csv(ticks))?;
+            write_trajectory(&self.dir, record.configuration, &trajectory::to_csv(ticks))?;
         }
         self.lines.append(record)
     }
@@ -427,6 +469,14 @@ impl Journal {
 /// The trajectory kept for configuration `index`.
 pub fn trajectory_path(dir: &Path, index: usize) -> PathBuf {
     dir.join("trajectories").join(format!("config-{index}.csv"))
+}
+
+/// Writes the trajectory kept for configuration `index`, creating `trajectories/` with the first.
+fn write_trajectory(dir: &Path, index: usize, bytes: &[u8]) -> Result<(), IoError> {
+    let path = trajectory_path(dir, index);
+    let folder = path.parent().expect("a trajectory lies in trajectories/");
+    std::fs::create_dir_all(folder).map_err(|reason| IoError::Write { path: folder.to_path_buf(), reason })?;
+    write_atomically(&path, bytes)
 }
 
 pub(crate) fn first_difference(found: &Value, wanted: &Value, at: &str) -> String {
@@ -582,10 +632,70 @@ pub struct SweepCost {
     pub jobs: usize,
 }
 
-/// The cost recorded in the sweep folder `dir` (zero if it has no sweep.json this version
-/// reads).
+/// The cost recorded in the finished sweep folder `dir`'s sweep.json (zero if it has none this
+/// version reads).
 pub fn recorded_cost(dir: &Path) -> SweepCost {
     SweepFile::read(&dir.join("sweep.json")).map(|sweep| sweep.cost).unwrap_or_default()
+}
+
+/// The cost ledger of a held sweep folder, `cost.json`: what its journalled trials have cost so
+/// far, over every execution, killed or not. The trials and their simulated time are counted
+/// from the journal itself (every journalled trial was run, and its line holds its duration);
+/// the wall time and the worker threads, which no trial line holds, are the ledger's, rewritten
+/// (atomically) after every journalled trial, so a killed execution loses at most the wall time
+/// since its last trial. A folder from before the ledger takes them from its sweep.json.
+pub struct CostLedger {
+    path: PathBuf,
+    /// The cost before this execution.
+    before: SweepCost,
+    started: Instant,
+    jobs: usize,
+    /// This execution's trials and simulated time so far, and whether it ran any.
+    now: Mutex<(usize, f64)>,
+}
+
+impl CostLedger {
+    /// The ledger of the held folder, with the trials `done` before this execution, which runs
+    /// on `jobs` threads.
+    pub fn open(folder: &FolderLock, done: &[TrialRecord], jobs: usize) -> Self {
+        let path = folder.dir().join(COST);
+        let kept = read_typed::<SweepCost>(&path).unwrap_or_else(|_| recorded_cost(folder.dir()));
+        let before = SweepCost {
+            trials_run: done.len(),
+            simulated_s: done.iter().map(|r| r.duration_s).sum(),
+            wall_time_s: if done.is_empty() { 0.0 } else { kept.wall_time_s },
+            jobs: if done.is_empty() { 0 } else { kept.jobs },
+        };
+        Self { path, before, started: Instant::now(), jobs, now: Mutex::new((0, 0.0)) }
+    }
+
+    /// Adds a trial this execution ran and journalled, and rewrites the ledger.
+    pub fn add(&self, record: &TrialRecord) -> Result<(), IoError> {
+        let mut now = self.now.lock().expect("ledger lock");
+        now.0 += 1;
+        now.1 += record.duration_s;
+        let cost = self.total(*now);
+        let text = serde_json::to_string_pretty(&cost).expect("serializes") + "\n";
+        write_atomically(&self.path, text.as_bytes())
+    }
+
+    /// The folder's cost: every trial in it and its simulated time, the wall time of every
+    /// execution up to its last journalled trial (this one's up to now, if it ran any).
+    pub fn cost(&self) -> SweepCost {
+        self.total(*self.now.lock().expect("ledger lock"))
+    }
+
+    fn total(&self, (ran, simulated_s): (usize, f64)) -> SweepCost {
+        if ran == 0 {
+            return self.before;
+        }
+        SweepCost {
+            trials_run: self.before.trials_run + ran,
+            wall_time_s: self.before.wall_time_s + self.started.elapsed().as_secs_f64(),
+            simulated_s: self.before.simulated_s + simulated_s,
+            jobs: self.jobs,
+        }
+    }
 }
 
 /// Writes the sorted outputs of a complete sweep into `dir`, each atomically; `cost` is what

@@ -49,11 +49,18 @@ pub enum Cell {
 
 impl Cell {
     fn text(&self) -> String {
+        let mut out = String::new();
+        self.push_text(&mut out);
+        out
+    }
+
+    /// Appends the cell's text to `out`.
+    fn push_text(&self, out: &mut String) {
         match self {
-            Cell::Number(value) if value.is_nan() => String::new(),
-            Cell::Number(value) => value.to_string(),
-            Cell::Text(text) => text.clone(),
-            Cell::Empty => String::new(),
+            Cell::Number(value) if value.is_nan() => {}
+            Cell::Number(value) => crate::float_text::push_display(out, *value),
+            Cell::Text(text) => out.push_str(text),
+            Cell::Empty => {}
         }
     }
 }
@@ -90,6 +97,50 @@ impl Column {
 
 fn side_of<T: Copy>(pairs: &[CablePair<T>; JOINT_COUNT], joint: usize, side: Side) -> T {
     *pairs[joint].get(side)
+}
+
+/// A trial's ticks seen through the columns of `layout`, as [`crate::csv_table::Table`]: every
+/// cell is the one `trajectory.csv` holds (a number's text reads back to the same number), with
+/// nothing formatted or parsed on the way.
+pub struct TickTable<'a> {
+    path: std::path::PathBuf,
+    ticks: &'a [TickRecord],
+    columns: Vec<Column>,
+}
+
+impl<'a> TickTable<'a> {
+    /// The ticks of the file `path` (for messages), laid out as `layout`.
+    pub fn new(path: &std::path::Path, ticks: &'a [TickRecord], layout: Layout) -> Self {
+        Self { path: path.to_path_buf(), ticks, columns: columns(layout) }
+    }
+}
+
+impl crate::csv_table::Table for TickTable<'_> {
+    fn path(&self) -> &std::path::Path {
+        &self.path
+    }
+
+    fn len(&self) -> usize {
+        self.ticks.len()
+    }
+
+    fn column(&self, name: &str) -> Result<usize, crate::IoError> {
+        self.columns.iter().position(|column| column.name == name).ok_or_else(|| {
+            crate::csv_table::malformed(&self.path, format!("no column {name} in the header"))
+        })
+    }
+
+    fn number(&self, row: usize, column: usize) -> f64 {
+        match self.columns[column].cell(&self.ticks[row]) {
+            Cell::Number(value) => value,
+            Cell::Text(text) => text.parse().unwrap_or(f64::NAN),
+            Cell::Empty => f64::NAN,
+        }
+    }
+
+    fn text(&self, row: usize, column: usize) -> std::borrow::Cow<'_, str> {
+        std::borrow::Cow::Owned(self.columns[column].cell(&self.ticks[row]).text())
+    }
 }
 
 /// The columns of `layout`, in order: `t_s, head_x_m, head_y_m, heading_rad`; for each joint
@@ -205,6 +256,8 @@ pub struct CsvSink<W: Write> {
     flush_each: bool,
     /// Rows written.
     pub rows: u64,
+    /// The cell being formatted.
+    cell: String,
 }
 
 impl<W: Write> CsvSink<W> {
@@ -216,12 +269,17 @@ impl<W: Write> CsvSink<W> {
         if flush_each {
             writer.flush()?;
         }
-        Ok(Self { writer, columns, flush_each, rows: 0 })
+        Ok(Self { writer, columns, flush_each, rows: 0, cell: String::new() })
     }
 
-    /// Writes one tick.
+    /// Writes one tick (each cell formatted into one reused buffer).
     pub fn write(&mut self, tick: &TickRecord) -> Result<(), csv::Error> {
-        self.writer.write_record(self.columns.iter().map(|column| column.cell(tick).text()))?;
+        for column in &self.columns {
+            self.cell.clear();
+            column.cell(tick).push_text(&mut self.cell);
+            self.writer.write_field(&self.cell)?;
+        }
+        self.writer.write_record(None::<&[u8]>)?;
         if self.flush_each {
             self.writer.flush()?;
         }

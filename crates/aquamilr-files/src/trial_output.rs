@@ -90,14 +90,18 @@ pub fn read_typed<T: serde::de::DeserializeOwned>(path: &Path) -> Result<T, IoEr
     })
 }
 
-/// Writes `bytes` to `path` through a temporary file in the same folder and a rename, so the
-/// file is either absent, old, or complete.
+/// Writes `bytes` to `path` through a temporary file in the same folder
+/// (`.NAME.partial-PID`) and a rename, so the file is either absent, old, or complete. If
+/// anything fails (creating, writing or renaming the temporary file: a full disk, a read-only
+/// folder), the temporary file is removed before the error returns: a failed write leaves
+/// nothing behind. Two threads of one process must not write the same `path` at once.
 pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), IoError> {
     let write_error = |reason| IoError::Write { path: path.to_path_buf(), reason };
     let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
     let temporary = path.with_file_name(format!(".{name}.partial-{}", std::process::id()));
-    std::fs::write(&temporary, bytes).map_err(write_error)?;
-    std::fs::rename(&temporary, path).map_err(|reason| {
+    let written = std::fs::write(&temporary, bytes).and_then(|()| std::fs::rename(&temporary, path));
+    written.map_err(|reason| {
+        // Best effort: absent already if it was never created.
         let _ = std::fs::remove_file(&temporary);
         write_error(reason)
     })

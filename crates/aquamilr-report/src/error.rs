@@ -19,3 +19,13 @@ pub enum ReportError {
     #[error(transparent)]
     Files(#[from] IoError),
 }
+
+impl ReportError {
+    /// Whether a figure or report could not be written ([`IoError::is_unwritable_output`]).
+    pub fn is_unwritable_output(&self) -> bool {
+        match self {
+            ReportError::Files(error) => error.is_unwritable_output(),
+            ReportError::Draw { .. } => false,
+        }
+    }
+}

@@ -14,8 +14,8 @@ const PERTURBATION_ATTEMPTS: usize = 1000;
 /// by half a spacing. Sorted by row, then by x.
 pub fn triangular_grid(spacing_m: f64, region_m: [f64; 2]) -> Vec<[f64; 2]> {
     let row_pitch = spacing_m * 3f64.sqrt() / 2.0;
-    let columns = (region_m[0] / spacing_m + 1e-9).floor() as usize + 1;
-    let rows = (region_m[1] / row_pitch + 1e-9).floor() as usize + 1;
+    let (columns, rows) = grid_size(spacing_m, region_m);
+    let (columns, rows) = (columns as usize, rows as usize);
     let x0 = (region_m[0] - (columns - 1) as f64 * spacing_m) / 2.0;
     let y0 = (region_m[1] - (rows - 1) as f64 * row_pitch) / 2.0;
     let mut points = Vec::new();
@@ -29,6 +29,13 @@ pub fn triangular_grid(spacing_m: f64, region_m: [f64; 2]) -> Vec<[f64; 2]> {
         }
     }
     points
+}
+
+/// The columns and rows of [`triangular_grid`] (as floats, so that any region and spacing can
+/// be counted before anything is allocated): it holds at most their product of posts.
+pub fn grid_size(spacing_m: f64, region_m: [f64; 2]) -> (f64, f64) {
+    let row_pitch = spacing_m * 3f64.sqrt() / 2.0;
+    ((region_m[0] / spacing_m + 1e-9).floor() + 1.0, (region_m[1] / row_pitch + 1e-9).floor() + 1.0)
 }
 
 /// Moves each post to a uniform random point within `perturbation_m` of its place, in order,

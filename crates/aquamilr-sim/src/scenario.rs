@@ -225,9 +225,11 @@ pub struct Lattice {
         "x-never-free" = "the lattice's geometry is the paper's"
     ))]
     pub post_diameter_m: f64,
-    /// Width and height of the lattice region, m (paper: 2 x 2); its corner is the origin.
+    /// Width and height of the lattice region, m (paper: 2 x 2); its corner is the origin. At
+    /// most 100 m (a tank), and the posts it holds at most 10,000 (the lattice's cost rule:
+    /// every start pose and every step checks the hull against them).
     #[schemars(extend(
-        "x-range" = "(0, 1000]",
+        "x-range" = "(0, 100]",
         "x-unit" = "m",
         "x-never-free" = "the lattice's geometry is the paper's"
     ))]
@@ -245,7 +247,8 @@ pub struct Lattice {
     /// Seed of the perturbation: one lattice for every trial, as in the tank.
     #[schemars(extend("x-never-free" = "the random lattice's draw is one fixed tank, not a physical unknown"))]
     pub seed: u64,
-    /// Post centres for layout `list`, m.
+    /// Post centres for layout `list`, m; at most 10,000 posts (every start pose and every step
+    /// checks the hull against them, and overlaps are checked pair by pair).
     #[schemars(extend(
         "x-range" = "(-inf, inf)",
         "x-unit" = "m",
@@ -290,8 +293,12 @@ impl Default for Lattice {
 #[serde(default, deny_unknown_fields)]
 #[schemars(extend("x-never-free" = "the trial protocol is the paper's, not a physical unknown"))]
 pub struct Trial {
-    /// Longest trial, s; a trial still running then ends as `timeout`.
-    #[schemars(extend("x-range" = "(0, 100000]", "x-unit" = "s"))]
+    /// Longest trial, s; a trial still running then ends as `timeout`. At most an hour, and a
+    /// trial's cost at most 100,000 control ticks (`control.rate_hz`: the ticks are held in
+    /// memory, ~6.5 kB each, and written as ~1.3 kB rows of trajectory.csv) and 10,000,000
+    /// solver substeps (`sim.dt_s`, `sim.substeps`: about 4 minutes of one core). An hour at the
+    /// lab's 20 Hz and 5 ms is 72,000 ticks and 720,000 steps, about 15 s and 460 MB.
+    #[schemars(extend("x-range" = "(0, 3600]", "x-unit" = "s"))]
     pub max_time_s: f64,
     /// The jam window, in gait periods.
     #[schemars(extend("x-range" = "(0, 100]", "x-unit" = "gait periods"))]
@@ -303,11 +310,15 @@ pub struct Trial {
     /// the smaller side of `lattice.region_m`.
     #[schemars(extend("x-unit" = "m"))]
     pub start_margin_m: f64,
-    /// Least distance between the start pose's hull and any post, m.
-    #[schemars(extend("x-range" = "[0, inf)", "x-unit" = "m"))]
+    /// Least distance between the start pose's hull and any post, m. At most 1 m: posts a few
+    /// decimetres apart leave no pose clear by more, and a clearance no pose meets costs every
+    /// one of `trial.placement_attempts`.
+    #[schemars(extend("x-range" = "[0, 1]", "x-unit" = "m"))]
     pub start_clearance_m: f64,
-    /// Random start poses tried before giving up.
-    #[schemars(extend("x-range" = "[1, inf)"))]
+    /// Random start poses tried before giving up. At most 100,000: a start that cannot be found
+    /// costs every attempt (each checks the hull against the posts nearby), well under a second
+    /// with the paper's 85 posts and about 4 s with 10,000.
+    #[schemars(extend("x-range" = "[1, 100000]"))]
     pub placement_attempts: u32,
 }
 
@@ -331,10 +342,12 @@ impl Default for Trial {
     "x-never-free" = "the integrator's settings are numerics, not physics: calibrate a converged model"
 ))]
 pub struct Sim {
-    /// Physics time step, s; the control period must be a whole number of steps.
-    #[schemars(extend("x-range" = "(0, 0.05]", "x-unit" = "s"))]
+    /// Physics time step, s; the control period must be a whole number of steps. At least
+    /// 0.1 ms: a trial's cost grows as 1/dt (see `trial.max_time_s`), and the convergence study's
+    /// finest step is 1.25 ms.
+    #[schemars(extend("x-range" = "[0.0001, 0.05]", "x-unit" = "s"))]
     pub dt_s: f64,
-    /// rapier solver substeps per step.
+    /// rapier solver substeps per step; a trial's cost grows with them (see `trial.max_time_s`).
     #[schemars(extend("x-range" = "[1, 64]"))]
     pub substeps: usize,
     /// rapier's projected Gauss-Seidel iterations per substep.

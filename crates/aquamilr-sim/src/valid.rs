@@ -57,6 +57,19 @@ impl ValidScenario {
     }
 }
 
+/// The most posts a lattice may hold (`lattice.region_m` over `lattice.spacing_m`, or
+/// `lattice.posts`): every start pose and every step checks the hull against them, and a list's
+/// overlaps are checked pair by pair (50 million pairs at 10,000).
+pub const MAX_POSTS: usize = 10_000;
+
+/// The most control ticks a trial may run (`trial.max_time_s` x `control.rate_hz`): a trial's
+/// ticks are held in memory (~6.5 kB each) and written as rows of trajectory.csv (~1.3 kB).
+pub const MAX_TICKS: f64 = 100_000.0;
+
+/// The most solver substeps a trial may run (`trial.max_time_s` / `sim.dt_s` x `sim.substeps`):
+/// about 4 minutes of one core at the default solver iterations.
+pub const MAX_SUBSTEPS: f64 = 10_000_000.0;
+
 fn out_of_range(key: impl Into<String>, value: f64, allowed: impl std::fmt::Display) -> SimError {
     SimError::scenario(key, format!("{value} is out of range: allowed {allowed}"))
 }
@@ -72,6 +85,32 @@ fn sections(scenario: &Scenario) -> Result<(), KeyError> {
 }
 
 impl Scenario {
+    /// The cost rules: a trial's ticks and solver substeps within [`MAX_TICKS`] and
+    /// [`MAX_SUBSTEPS`], whatever combination of keys makes them.
+    fn check_cost(&self) -> Result<(), SimError> {
+        let (max_time_s, rate_hz) = (self.trial.max_time_s, self.control.rate_hz);
+        let ticks = (max_time_s * rate_hz).ceil();
+        if ticks > MAX_TICKS {
+            return Err(SimError::scenario(
+                "trial.max_time_s",
+                format!(
+                    "{max_time_s} s at control.rate_hz = {rate_hz} Hz is {ticks} control ticks: allowed at most {MAX_TICKS} (a trial's ticks are held in memory and written to trajectory.csv); shorten trial.max_time_s or lower control.rate_hz"
+                ),
+            ));
+        }
+        let (dt_s, substeps) = (self.sim.dt_s, self.sim.substeps);
+        let work = (max_time_s / dt_s).ceil() * substeps as f64;
+        if work > MAX_SUBSTEPS {
+            return Err(SimError::scenario(
+                "sim.dt_s",
+                format!(
+                    "{dt_s} s over trial.max_time_s = {max_time_s} s with sim.substeps = {substeps} is {work} solver substeps: allowed at most {MAX_SUBSTEPS} (about 4 minutes of one core); raise sim.dt_s, or lower trial.max_time_s or sim.substeps"
+                ),
+            ));
+        }
+        Ok(())
+    }
+
     /// Parses a scenario from JSON, naming the dotted key of a wrong type or an unknown name.
     /// The values are not checked: see [`Scenario::validate`].
     pub fn parse(value: serde_json::Value) -> Result<Self, SimError> {
@@ -123,7 +162,7 @@ impl Scenario {
         }
 
         let steps = 1.0 / (self.control.rate_hz * self.sim.dt_s);
-        if steps < 0.999_999 || (steps - steps.round()).abs() > 1e-6 {
+        if !steps.is_finite() || steps < 0.999_999 || (steps - steps.round()).abs() > 1e-6 {
             return Err(SimError::scenario(
                 "sim.dt_s",
                 format!(
@@ -177,7 +216,29 @@ impl Scenario {
                 ));
             }
         }
+        if lattice.layout == Layout::Triangular {
+            let (columns, rows) = crate::lattice::grid_size(lattice.spacing_m, lattice.region_m);
+            let posts = columns * rows;
+            if posts > MAX_POSTS as f64 {
+                return Err(SimError::scenario(
+                    "lattice.region_m",
+                    format!(
+                        "[{}, {}] m at lattice.spacing_m = {} m holds about {posts} posts: allowed at most {MAX_POSTS} (every start pose and every step checks the hull against them); shrink lattice.region_m or widen lattice.spacing_m",
+                        lattice.region_m[0], lattice.region_m[1], lattice.spacing_m
+                    ),
+                ));
+            }
+        }
         if lattice.layout == Layout::List {
+            if lattice.posts.len() > MAX_POSTS {
+                return Err(SimError::scenario(
+                    "lattice.posts",
+                    format!(
+                        "{} posts: allowed at most {MAX_POSTS} (every start pose and every step checks the hull against them)",
+                        lattice.posts.len()
+                    ),
+                ));
+            }
             if lattice.posts.is_empty() {
                 return Err(SimError::scenario(
                     "lattice.posts",
@@ -201,6 +262,8 @@ impl Scenario {
                 }
             }
         }
+
+        self.check_cost()?;
 
         let margin = self.trial.start_margin_m;
         let half_region = lattice.region_m[0].min(lattice.region_m[1]) / 2.0;

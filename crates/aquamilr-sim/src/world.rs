@@ -86,6 +86,8 @@ pub struct World {
     contact_time_s: f64,
     post_contacts: PostContacts,
     time_s: f64,
+    /// Every segment's pose after the last step (read back from rapier once per step).
+    poses: [Pose2; SEGMENT_COUNT],
 }
 
 /// The joints' angles and rates, rad and rad/s.
@@ -196,7 +198,15 @@ impl World {
             contact_time_s: 0.0,
             post_contacts: PostContacts::new(model.posts_m.len()),
             time_s: 0.0,
+            poses: *poses,
         }
+        .with_poses_read()
+    }
+
+    /// The world with its pose cache read from rapier's bodies.
+    fn with_poses_read(mut self) -> Self {
+        self.poses = self.read_segment_poses();
+        self
     }
 
     /// Simulated time, s.
@@ -251,8 +261,13 @@ impl World {
         }
     }
 
-    /// Pose of every segment, head first.
+    /// Pose of every segment, head first, after the last step.
     pub fn segment_poses(&self) -> [Pose2; SEGMENT_COUNT] {
+        self.poses
+    }
+
+    /// Pose of every segment, head first, as rapier's bodies hold it.
+    fn read_segment_poses(&self) -> [Pose2; SEGMENT_COUNT] {
         std::array::from_fn(|k| {
             let body = &self.physics.bodies[self.segments[k]];
             let pose = body.position();
@@ -384,7 +399,8 @@ impl World {
         self.physics.step();
         self.time_s += dt;
 
-        let after = self.segment_poses();
+        let after = self.read_segment_poses();
+        self.poses = after;
         let angles_after = Self::joint_angles_rad(&after);
         self.joint_rate_rad_s = std::array::from_fn(|j| (angles_after[j] - angles[j]) / dt);
         for j in 0..JOINT_COUNT {

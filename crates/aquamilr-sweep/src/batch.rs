@@ -34,10 +34,7 @@ where
     S::Error: std::fmt::Display,
     F: Fn(&BatchTrial) -> S + Sync,
 {
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(jobs.max(1))
-        .build()
-        .map_err(|e| SweepError::Sink(format!("cannot start {jobs} worker threads: {e}")))?;
+    let pool = crate::runner::thread_pool(jobs)?;
     pool.install(|| {
         trials
             .par_iter()

@@ -9,6 +9,7 @@ use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
 use crate::error::SweepError;
+use crate::limits::{SHARDS, SWEEP_CONFIGURATIONS, SWEEP_TOTAL_TRIALS, SWEEP_TRIALS};
 
 /// A sweep file: `{"name", "base", "trials", "seed", "set", "grid"}`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -22,14 +23,16 @@ pub struct SweepDefinition {
     pub description: String,
     /// The base scenario file, relative to the sweep file (or absolute).
     pub base: String,
-    /// Trials per configuration.
+    /// Trials per configuration, 1..=1,000,000 ([`crate::limits::SWEEP_TRIALS`]), and at most
+    /// 1,000,000 in the whole sweep ([`crate::limits::SWEEP_TOTAL_TRIALS`]).
     pub trials: usize,
     /// The sweep seed every trial seed derives from.
     pub seed: u64,
     /// Fixed overrides applied to the base, by dotted key.
     #[serde(default)]
     pub set: BTreeMap<Key, Value>,
-    /// The swept keys and their values (keys in sorted order, values in the file's order).
+    /// The swept keys and their values (keys in sorted order, values in the file's order); at
+    /// most 10,000 configurations ([`crate::limits::SWEEP_CONFIGURATIONS`]).
     #[serde(default)]
     pub grid: BTreeMap<Key, Vec<Value>>,
 }
@@ -68,7 +71,24 @@ impl Shard {
         if count == 0 || index >= count {
             return Err(fail(format!("{text:?} is out of range: allowed K/N with 0 <= K < N")));
         }
-        Ok(Self { index, count })
+        Self { index, count }.checked("--shard")
+    }
+
+    /// The shard if its count is within [`SHARDS`], else an error naming `field`.
+    pub fn checked(self, field: &str) -> Result<Self, SweepError> {
+        SHARDS
+            .check(field, self.count as u64)
+            .map_err(|_| SweepError::Definition {
+                field: field.into(),
+                message: SHARDS.refusal(format!("{}/{} (N = {})", self.index, self.count, self.count)),
+            })?;
+        if self.index >= self.count {
+            return Err(SweepError::Definition {
+                field: field.into(),
+                message: format!("{}/{} is out of range: allowed K/N with 0 <= K < N", self.index, self.count),
+            });
+        }
+        Ok(self)
     }
 
     /// Whether the pair at position `position` of the (trial, configuration) order belongs here.
@@ -121,10 +141,27 @@ impl Plan {
     /// Expands `definition` over the resolved base scenario document `base`, validating every
     /// configuration's scenario.
     pub fn new(definition: SweepDefinition, mut base: Value) -> Result<Self, SweepError> {
-        if definition.trials == 0 {
+        SWEEP_TRIALS.check("trials", definition.trials as u64)?;
+        // Counted before anything is expanded: the product of the lists' lengths.
+        let configurations = definition
+            .grid
+            .values()
+            .fold(1u64, |product, values| product.saturating_mul(values.len().max(1) as u64));
+        if configurations > SWEEP_CONFIGURATIONS.high {
+            return Err(SweepError::Definition {
+                field: "grid".into(),
+                message: SWEEP_CONFIGURATIONS
+                    .refusal(format!("{configurations} configurations (the product of its lists' lengths)")),
+            });
+        }
+        let total = configurations.saturating_mul(definition.trials as u64);
+        if total > SWEEP_TOTAL_TRIALS.high {
             return Err(SweepError::Definition {
                 field: "trials".into(),
-                message: "0 is out of range: allowed >= 1".into(),
+                message: SWEEP_TOTAL_TRIALS.refusal(format!(
+                    "{} trials x {configurations} configurations = {total} trials",
+                    definition.trials
+                )),
             });
         }
         for (key, value) in &definition.set {
@@ -244,7 +281,7 @@ mod tests {
     #[test]
     fn shard_syntax_is_checked() {
         assert_eq!(Shard::parse("2/5").unwrap(), Shard { index: 2, count: 5 });
-        for bad in ["5/5", "1", "a/3", "0/0", "-1/3"] {
+        for bad in ["5/5", "1", "a/3", "0/0", "-1/3", "0/10001", "0/18446744073709551615"] {
             assert!(Shard::parse(bad).is_err(), "{bad}");
         }
     }
@@ -268,6 +305,20 @@ mod tests {
         let mut zero = definition(json!({}));
         zero.trials = 0;
         assert!(Plan::new(zero, json!({})).unwrap_err().to_string().contains("trials"));
+        let mut huge = definition(json!({}));
+        huge.trials = usize::MAX;
+        let error = Plan::new(huge, json!({})).unwrap_err().to_string();
+        assert!(error.contains("trials") && error.contains("1..=1000000"), "{error}");
+        let mut many = definition(json!({"compliance.g": [0, 1, 2, 3]}));
+        many.trials = 300_000;
+        let error = Plan::new(many, json!({})).unwrap_err().to_string();
+        assert!(error.contains("300000 trials x 4 configurations = 1200000 trials"), "{error}");
+        let values: Vec<Value> = (0..20).map(|k| json!(0.1 * k as f64)).collect();
+        let wide = definition(json!({
+            "compliance.g": values, "compliance.step": values, "compliance.hold_s": values, "gait.spatial_freq": values
+        }));
+        let error = Plan::new(wide, json!({})).unwrap_err().to_string();
+        assert!(error.starts_with("grid: 160000 configurations"), "{error}");
         let error =
             Plan::new(definition(json!({"compliance.g": [0, -1]})), json!({})).unwrap_err().to_string();
         assert!(error.contains("compliance.g = -1") && error.contains("[0, 10]"), "{error}");

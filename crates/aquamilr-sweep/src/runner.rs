@@ -8,7 +8,8 @@ use aquamilr_sim::record::Discard;
 use aquamilr_sim::{Model, TickRecord, run_trial};
 use rayon::prelude::*;
 
-use crate::definition::{Plan, trial_seed};
+use crate::definition::{Plan, describe, trial_seed};
+use crate::limits::JOBS;
 use crate::error::SweepError;
 use crate::record::TrialRecord;
 
@@ -32,6 +33,44 @@ enum Halt {
     Failed(SweepError),
 }
 
+/// A pool of `jobs` worker threads, `jobs` within [`JOBS`].
+pub fn thread_pool(jobs: usize) -> Result<rayon::ThreadPool, SweepError> {
+    JOBS.check("jobs", jobs as u64)?;
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs)
+        .build()
+        .map_err(|e| SweepError::Sink(format!("cannot start {jobs} worker threads: {e}")))
+}
+
+/// Checks, before any trial runs, that every pair of `plan` not in `done` can start: its
+/// start pose is drawn exactly as the trial will draw it ([`aquamilr_sim::place`]), on `jobs`
+/// threads. The pairs are checked in (trial, configuration) order, trial 0 of every
+/// configuration first, and the first that cannot start in that order is named with its
+/// configuration's values, so the refusal is the same whatever `jobs`.
+pub fn check_starts(plan: &Plan, jobs: usize, done: &BTreeSet<(usize, usize)>) -> Result<(), SweepError> {
+    let models: Vec<Model> = plan.configurations.iter().map(|c| Model::new(&c.scenario)).collect();
+    let mut pending: Vec<(usize, usize)> =
+        plan.pairs().into_iter().filter(|pair| !done.contains(pair)).collect();
+    pending.sort_by_key(|&(configuration, trial)| (trial, configuration));
+    let seed = plan.definition.seed;
+    let failed = thread_pool(jobs)?.install(|| {
+        pending.par_iter().with_max_len(64).find_map_first(|&(configuration, trial)| {
+            let trial_seed = trial_seed(seed, configuration, trial);
+            aquamilr_sim::place(&models[configuration], trial_seed).err().map(|error| (configuration, trial, trial_seed, error))
+        })
+    });
+    match failed {
+        None => Ok(()),
+        Some((configuration, trial, seed, error)) => Err(SweepError::Configuration {
+            configuration: format!(
+                "{} (trial {trial}, seed {seed})",
+                describe(&plan.varied_keys, &plan.configurations[configuration].values)
+            ),
+            error,
+        }),
+    }
+}
+
 /// Runs every pair of `plan` not in `done` on `jobs` threads, sending each to `sink` as it
 /// finishes. Stops at the first error.
 pub fn run(
@@ -42,10 +81,7 @@ pub fn run(
 ) -> Result<(), SweepError> {
     let models: Vec<Model> = plan.configurations.iter().map(|c| Model::new(&c.scenario)).collect();
     let pending: Vec<(usize, usize)> = plan.pairs().into_iter().filter(|pair| !done.contains(pair)).collect();
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(jobs.max(1))
-        .build()
-        .map_err(|e| SweepError::Sink(format!("cannot start {jobs} worker threads: {e}")))?;
+    let pool = thread_pool(jobs)?;
     let seed = plan.definition.seed;
     let halted = pool.install(|| {
         pending.par_iter().with_max_len(1).try_for_each(|&(configuration, trial)| {

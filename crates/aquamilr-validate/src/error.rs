@@ -14,7 +14,7 @@ pub enum ValidateError {
         /// The offending value, as given.
         value: String,
         /// The allowed range, in words.
-        allowed: &'static str,
+        allowed: String,
     },
     /// The robot file disagrees with the scenario
     /// ([`RobotConfig::check_scenario`](aquamilr_control::dynamixel::RobotConfig::check_scenario)).

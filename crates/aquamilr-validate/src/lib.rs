@@ -40,6 +40,7 @@ pub use options::{Baseline, Options};
 
 use aquamilr_control::dynamixel::RobotConfig;
 use aquamilr_sim::{Model, TrialResult, ValidScenario};
+use aquamilr_sweep::limits::JOBS;
 use aquamilr_sweep::{BatchTrial, SweepError, run_batch};
 
 use crate::check::decide;
@@ -107,21 +108,28 @@ pub fn validate(
 }
 
 fn check_options(options: &Options) -> Result<(), ValidateError> {
-    if options.trials == 0 {
-        return Err(ValidateError::OutOfRange { key: "trials", value: "0".into(), allowed: ">= 1" });
+    let bounds = [("trials", options.trials, options::TRIALS), ("jobs", options.jobs as u64, JOBS)];
+    for (key, value, limit) in bounds {
+        if !(limit.low..=limit.high).contains(&value) {
+            return Err(ValidateError::OutOfRange {
+                key,
+                value: value.to_string(),
+                allowed: format!("{}..={} ({})", limit.low, limit.high, limit.why),
+            });
+        }
     }
     if options.seed.checked_add(options.trials - 1).is_none() {
         return Err(ValidateError::OutOfRange {
             key: "seed",
             value: options.seed.to_string(),
-            allowed: "seed + trials - 1 <= 2^64 - 1",
+            allowed: "seed + trials - 1 <= 2^64 - 1".into(),
         });
     }
     if !(0.0..=1.0).contains(&options.saturation_limit) {
         return Err(ValidateError::OutOfRange {
             key: "saturation_limit",
             value: options.saturation_limit.to_string(),
-            allowed: "in [0, 1] (a share of joint ticks)",
+            allowed: "in [0, 1] (a share of joint ticks)".into(),
         });
     }
     Ok(())

@@ -1,7 +1,16 @@
 //! How a validation runs: how many trials, from which seed, on how many threads, against which
 //! baseline, and how much saturation of G it allows.
 
+use aquamilr_sweep::CountLimit;
 use serde::{Deserialize, Serialize};
+
+/// Simulated trials of a validation (`--trials`): each is run twice with a feedback controller
+/// (the controller and its baseline), and every trial's figures are held until they are pooled.
+pub const TRIALS: CountLimit = CountLimit {
+    low: 1,
+    high: 1000,
+    why: "1000 trials and their baseline are about 2 minutes of a 2-core machine; the paper's checks need 20",
+};
 
 /// What the controller's traversal rate is compared with.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -19,12 +28,12 @@ pub enum Baseline {
 /// The options of a validation.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Options {
-    /// Simulated trials (>= 1). Default 20.
+    /// Simulated trials, within [`TRIALS`]. Default 20.
     pub trials: u64,
     /// Seed of the first trial; trial k uses `seed + k`, as `aquamilr run --seed`. Default 1.
     pub seed: u64,
-    /// Worker threads (>= 1; 0 is taken as 1). The result does not depend on it. Default: every
-    /// core.
+    /// Worker threads, within [`aquamilr_sweep::limits::JOBS`]. The result does not depend on
+    /// it. Default: every core.
     pub jobs: usize,
     /// What the traversal rate is compared with. Default: feedback off at the base G.
     pub baseline: Baseline,

@@ -23,3 +23,14 @@ pub enum ViewError {
     #[error(transparent)]
     Report(#[from] ReportError),
 }
+
+impl ViewError {
+    /// Whether a page could not be written ([`IoError::is_unwritable_output`]).
+    pub fn is_unwritable_output(&self) -> bool {
+        match self {
+            ViewError::Files(error) => error.is_unwritable_output(),
+            ViewError::Report(error) => error.is_unwritable_output(),
+            ViewError::View { .. } => false,
+        }
+    }
+}

@@ -12,6 +12,7 @@ use crate::sweep_index::{ConfigurationCard, TrialZero, sweep_index_html};
 use aquamilr_files::sweep_files::{summary_columns, sweep_json_plan, trajectory_path, varied_columns};
 use aquamilr_files::sweep_manifest::Setting;
 use aquamilr_files::write_atomically;
+use aquamilr_files::csv_table::Table;
 use aquamilr_files::{CsvTable, RunEnd, RunFile, RunMode, TrialFile};
 use aquamilr_report::figures::labels::{setting_text, settings_text};
 
@@ -72,7 +73,7 @@ pub fn folder_kind(dir: &Path) -> Result<FolderKind, ViewError> {
 pub fn trial_replay(
     report: &TrialFile,
     report_path: &Path,
-    trajectory: &CsvTable,
+    trajectory: &impl Table,
 ) -> Result<Replay, ViewError> {
     let valid = report.valid_scenario(report_path)?;
     let model = Model::new(&valid);

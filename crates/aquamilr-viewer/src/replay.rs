@@ -10,6 +10,7 @@ use serde_json::Value;
 
 use crate::error::ViewError;
 use aquamilr_files::CsvTable;
+use aquamilr_files::csv_table::Table;
 use aquamilr_files::trajectory::{POST_FORCES_COLUMN, SEGMENT_COLUMNS, parse_post_forces, segment_column};
 
 /// Decimals kept of each quantity.
@@ -196,7 +197,7 @@ pub enum RecordSource {
 }
 
 /// The columns `record` needs that `table` lacks.
-fn missing_columns(table: &CsvTable, record: RecordSource) -> Vec<String> {
+fn missing_columns(table: &impl Table, record: RecordSource) -> Vec<String> {
     let mut needed = vec!["t_s".to_string()];
     if record == RecordSource::Simulated {
         needed.extend(["head_x_m", "head_y_m"].map(String::from));
@@ -217,9 +218,9 @@ fn missing_columns(table: &CsvTable, record: RecordSource) -> Vec<String> {
 }
 
 /// The error of a table that lacks columns: names them all.
-fn lacks(table: &CsvTable, missing: &[String]) -> ViewError {
+fn lacks(table: &impl Table, missing: &[String]) -> ViewError {
     ViewError::View {
-        path: table.path.clone(),
+        path: table.path().to_path_buf(),
         message: format!(
             "lacks the column{} {} (a trajectory.csv written by this aquamilr has them; older ones lack \
              the segment poses, g_held_* and post_forces: run it again)",
@@ -230,9 +231,10 @@ fn lacks(table: &CsvTable, missing: &[String]) -> ViewError {
 }
 
 impl TickSeries {
-    /// Reads the series of `table`, a `trajectory.csv` of kind `record`; cable tension is the
-    /// shaft torque over `pulley_radius_m`. Rows without a time are skipped.
-    pub fn read(table: &CsvTable, record: RecordSource, pulley_radius_m: f64) -> Result<Self, ViewError> {
+    /// Reads the series of `table`, a `trajectory.csv` of kind `record` (read from its file, or
+    /// its ticks in memory); cable tension is the shaft torque over `pulley_radius_m`. Rows
+    /// without a time are skipped.
+    pub fn read(table: &impl Table, record: RecordSource, pulley_radius_m: f64) -> Result<Self, ViewError> {
         let missing = missing_columns(table, record);
         if !missing.is_empty() {
             return Err(lacks(table, &missing));
@@ -281,8 +283,8 @@ impl TickSeries {
                 .iter()
                 .map(|&row| {
                     let text = table.text(row, forces);
-                    let parsed = parse_post_forces(text).map_err(|message| ViewError::View {
-                        path: table.path.clone(),
+                    let parsed = parse_post_forces(&text).map_err(|message| ViewError::View {
+                        path: table.path().to_path_buf(),
                         message: format!(
                             "{POST_FORCES_COLUMN} of the row at t = {} s: {message}",
                             table.text(row, time)

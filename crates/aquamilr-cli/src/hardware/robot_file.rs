@@ -3,14 +3,14 @@
 use std::path::Path;
 
 use aquamilr_control::dynamixel::{DynamixelError, RobotConfig};
+use aquamilr_files::bounded_read::{self, read_text};
 
 use crate::UsageError;
 
 /// Reads and validates a robot file; every error is the user's (exit 2) and names the file.
 pub fn load(path: &Path) -> anyhow::Result<RobotConfig> {
     let usage = |message: String| anyhow::Error::new(UsageError(anyhow::anyhow!(message)));
-    let text = std::fs::read_to_string(path)
-        .map_err(|error| usage(format!("cannot read the robot file {}: {error}", path.display())))?;
+    let text = read_text(path, bounded_read::DOCUMENT).map_err(|error| usage(format!("the robot file: {error}")))?;
     RobotConfig::from_json(&text).map_err(|error| usage(format!("robot file {}: {error}", path.display())))
 }
 

@@ -4,14 +4,13 @@
 use std::path::{Path, PathBuf};
 use std::time::{SystemTime, UNIX_EPOCH};
 
-use anyhow::Context;
 use aquamilr_control::dynamixel::slots::joint_side;
 use aquamilr_control::dynamixel::{
     DynamixelRobot, FaultCause, ReplyFault, RobotConfig, RunReport, StartMode, run as run_loop,
 };
 use aquamilr_control::{Controller, LoopEnd};
 use aquamilr_files::run_file::{OverrunRecord, ReplySummary, RunReplies};
-use aquamilr_files::{RunEnd, RunFile, RunMode, load_scenario, write_atomically};
+use aquamilr_files::{IoError, RunEnd, RunFile, RunMode, load_scenario, write_atomically};
 use aquamilr_sim::Scenario;
 use clap::Args;
 
@@ -80,20 +79,35 @@ fn plan(args: RobotRunArgs) -> anyhow::Result<Plan> {
     Ok(Plan { scenario: loaded.scenario.into_scenario(), controller, robot, duration_s, mode, log_dir })
 }
 
-/// Runs the plan on the robot.
+/// Creates the log folder and its trajectory.csv. Nothing has touched the bus yet: a log that
+/// cannot be created leaves no empty log behind and says that torque was never switched on.
+fn create_log(log_dir: &Path, stop: StopRequest) -> anyhow::Result<RobotLog> {
+    let log_path = log_dir.join("trajectory.csv");
+    let created = std::fs::create_dir_all(log_dir)
+        .map_err(|reason| IoError::Write { path: log_dir.to_path_buf(), reason }.into())
+        .and_then(|()| RobotLog::create(&log_path, stop));
+    created.map_err(|error| {
+        let _best_effort = std::fs::remove_file(&log_path);
+        let _only_if_empty = std::fs::remove_dir(log_dir);
+        anyhow::anyhow!(
+            "the log could not be created ({error:#}): nothing was sent to the servos, torque was never switched on"
+        )
+    })
+}
+
+/// Runs the plan on the robot. Once the loop has ended, the torque state is reported first (with
+/// why the run stopped, if it stopped early), before run.json is written: whatever fails after
+/// it (a full disk), the operator knows whether the servos are off.
 pub fn run(args: RobotRunArgs) -> anyhow::Result<()> {
     let Plan { scenario, mut controller, robot, duration_s, mode, log_dir } = plan(args)?;
-    std::fs::create_dir_all(&log_dir).with_context(|| format!("creating {}", log_dir.display()))?;
     let stop = StopRequest::install()?;
-
-    let log_path = log_dir.join("trajectory.csv");
-    let mut log = RobotLog::create(&log_path, stop)?;
+    let mut log = create_log(&log_dir, stop)?;
     let started = match DynamixelRobot::open(&robot, &controller, mode) {
         Ok(robot) => robot,
         Err(error) => {
             // Nothing ran: leave no empty log behind to block the same --log next time.
             drop(log);
-            let _best_effort = std::fs::remove_file(&log_path);
+            let _best_effort = std::fs::remove_file(log_dir.join("trajectory.csv"));
             let _only_if_empty = std::fs::remove_dir(&log_dir);
             return Err(backend_error(error));
         }
@@ -109,9 +123,7 @@ pub fn run(args: RobotRunArgs) -> anyhow::Result<()> {
         run_loop(&mut controller, started, &mut aquamilr_control::RealTimeClock::new(), duration_s, &mut log);
 
     let reason = why_it_stopped(&report, &log, &robot);
-    write_summary(&log_dir, &scenario, &robot, mode, &report, reason.as_deref(), duration_s)?;
     let shutdown = &report.shutdown;
-    // What happened first, then the torque state.
     let torque = if shutdown.all_confirmed() {
         format!("torque confirmed off on {:?}", shutdown.confirmed_off)
     } else {
@@ -121,8 +133,21 @@ pub fn run(args: RobotRunArgs) -> anyhow::Result<()> {
             shutdown.unconfirmed, shutdown.confirmed_off
         )
     };
-    if let Some(reason) = reason {
-        anyhow::bail!("{reason}; {torque}; log in {}", log_dir.display());
+    // What happened first, then the torque state: reported before anything else is written.
+    let safety = match &reason {
+        Some(reason) => format!("{reason}; {torque}"),
+        None => torque.clone(),
+    };
+    eprintln!("{safety}");
+    drop(log);
+    if let Err(error) = write_summary(&log_dir, &scenario, &robot, mode, &report, reason.as_deref(), duration_s) {
+        anyhow::bail!(
+            "the log could not be written ({error:#}); {safety}; the log in {} is incomplete",
+            log_dir.display()
+        );
+    }
+    if reason.is_some() {
+        anyhow::bail!("{safety}; log in {}", log_dir.display());
     }
     if !shutdown.all_confirmed() {
         anyhow::bail!("{torque}");

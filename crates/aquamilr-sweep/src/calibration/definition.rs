@@ -30,7 +30,8 @@ pub struct CalibrationDefinition {
     pub base: String,
     /// The seed every trial seed and the optimizer's draws derive from.
     pub seed: u64,
-    /// Simulated trials per configuration.
+    /// Simulated trials per configuration, at every evaluation: 1..=1000
+    /// ([`crate::limits::CALIBRATION_TRIALS`]).
     pub trials: usize,
     /// The free parameters: dotted scenario key -> `[low, high]`.
     pub free: BTreeMap<Key, Vec<f64>>,
@@ -140,6 +141,12 @@ impl<'de> Deserialize<'de> for Target {
 impl CalibrationDefinition {
     /// Parses a calibration file's JSON, naming the key of any problem.
     pub fn from_value(document: Value) -> Result<Self, SweepError> {
+        if !document.is_object() {
+            return Err(SweepError::Definition {
+                field: "the file".into(),
+                message: "a calibration file is a JSON object {\"name\", \"base\", \"seed\", \"trials\", \"free\", \"targets\", \"hold_out\"}; this one is not".into(),
+            });
+        }
         serde_path_to_error::deserialize(document).map_err(|error| {
             let field = error.path().to_string();
             SweepError::Definition {
@@ -350,9 +357,7 @@ impl Calibration {
     /// Validates `definition` with its resolved `inputs`: every free key, range and target,
     /// every configuration's scenario at both ends of every range.
     pub fn new(definition: CalibrationDefinition, inputs: CalibrationInputs) -> Result<Self, SweepError> {
-        if definition.trials == 0 {
-            return Err(definition_error("trials", "0 is out of range: allowed >= 1"));
-        }
+        crate::limits::CALIBRATION_TRIALS.check("trials", definition.trials as u64)?;
         if definition.free.is_empty() {
             return Err(definition_error(
                 "free",

@@ -145,16 +145,8 @@ pub fn calibrate(
     journal: Vec<EvaluationRecord>,
     sink: &impl EvaluationSink,
 ) -> Result<CalibrationRun, SweepError> {
-    if budget == 0 {
-        return Err(SweepError::Definition {
-            field: "--budget".into(),
-            message: "0 is out of range: allowed >= 1".into(),
-        });
-    }
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(jobs.max(1))
-        .build()
-        .map_err(|e| SweepError::Sink(format!("cannot start {jobs} worker threads: {e}")))?;
+    crate::limits::CALIBRATION_BUDGET.check("--budget", budget as u64)?;
+    let pool = crate::runner::thread_pool(jobs)?;
     let (mut known, held_known): (Vec<EvaluationRecord>, Vec<EvaluationRecord>) =
         journal.into_iter().partition(|r| r.stage == Stage::Fit);
     known.sort_by_key(|r| r.evaluation);
