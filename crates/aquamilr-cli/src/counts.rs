@@ -58,7 +58,11 @@ mod tests {
         assert!(jobs("0").unwrap_err().contains("allowed 1..=1024"));
         assert!(jobs("-1").unwrap_err().starts_with("-1 is out of range"));
         assert!(sweep_trials("18446744073709551615").unwrap_err().contains("allowed 1..=1000000"));
-        assert!(sweep_trials("99999999999999999999999999999999999999999").unwrap_err().contains("not a whole number"));
+        assert!(
+            sweep_trials("99999999999999999999999999999999999999999")
+                .unwrap_err()
+                .contains("not a whole number")
+        );
         assert!(validate_trials("1001").is_err());
     }
 }

@@ -105,9 +105,7 @@ pub enum IoError {
         kind: &'static str,
     },
     /// A file to read that is larger than any file of its kind this program writes.
-    #[error(
-        "cannot read {path}: it holds more than {limit_mib} MiB, the most {what} may hold ({reason})"
-    )]
+    #[error("cannot read {path}: it holds more than {limit_mib} MiB, the most {what} may hold ({reason})")]
     TooLarge {
         /// The file.
         path: PathBuf,

@@ -50,7 +50,9 @@ pub fn load_plan(path: &Path, trials: Option<usize>, seed: Option<u64>) -> Resul
     let base_document = serde_json::to_value(&base.scenario).expect("a scenario always serializes");
     Plan::new(definition, base_document).map_err(|error| match error {
         // The command line's --trials, not the file's, when it was given.
-        aquamilr_sweep::SweepError::Definition { field, message } if field == "trials" && trials.is_some() => {
+        aquamilr_sweep::SweepError::Definition { field, message }
+            if field == "trials" && trials.is_some() =>
+        {
             invalid(format!("--trials: {message}"))
         }
         other => invalid(other.to_string()),
@@ -475,7 +477,8 @@ pub fn trajectory_path(dir: &Path, index: usize) -> PathBuf {
 fn write_trajectory(dir: &Path, index: usize, bytes: &[u8]) -> Result<(), IoError> {
     let path = trajectory_path(dir, index);
     let folder = path.parent().expect("a trajectory lies in trajectories/");
-    std::fs::create_dir_all(folder).map_err(|reason| IoError::Write { path: folder.to_path_buf(), reason })?;
+    std::fs::create_dir_all(folder)
+        .map_err(|reason| IoError::Write { path: folder.to_path_buf(), reason })?;
     write_atomically(&path, bytes)
 }
 

@@ -76,16 +76,17 @@ impl Shard {
 
     /// The shard if its count is within [`SHARDS`], else an error naming `field`.
     pub fn checked(self, field: &str) -> Result<Self, SweepError> {
-        SHARDS
-            .check(field, self.count as u64)
-            .map_err(|_| SweepError::Definition {
-                field: field.into(),
-                message: SHARDS.refusal(format!("{}/{} (N = {})", self.index, self.count, self.count)),
-            })?;
+        SHARDS.check(field, self.count as u64).map_err(|_| SweepError::Definition {
+            field: field.into(),
+            message: SHARDS.refusal(format!("{}/{} (N = {})", self.index, self.count, self.count)),
+        })?;
         if self.index >= self.count {
             return Err(SweepError::Definition {
                 field: field.into(),
-                message: format!("{}/{} is out of range: allowed K/N with 0 <= K < N", self.index, self.count),
+                message: format!(
+                    "{}/{} is out of range: allowed K/N with 0 <= K < N",
+                    self.index, self.count
+                ),
             });
         }
         Ok(self)

@@ -35,6 +35,6 @@ pub mod stats;
 pub use batch::{BatchTrial, run_batch};
 pub use definition::{Configuration, Plan, Shard, SweepDefinition, describe, trial_seed};
 pub use error::SweepError;
-pub use record::{Summary, TrialRecord};
 pub use limits::CountLimit;
+pub use record::{Summary, TrialRecord};
 pub use runner::{TrialSink, check_starts, run};

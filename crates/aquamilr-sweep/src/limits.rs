@@ -33,11 +33,8 @@ impl CountLimit {
 }
 
 /// Trials per configuration of a sweep (`trials`, `--trials`).
-pub const SWEEP_TRIALS: CountLimit = CountLimit {
-    low: 1,
-    high: 1_000_000,
-    why: "a sweep holds at most 1,000,000 trials in all",
-};
+pub const SWEEP_TRIALS: CountLimit =
+    CountLimit { low: 1, high: 1_000_000, why: "a sweep holds at most 1,000,000 trials in all" };
 
 /// Configurations of a sweep: the product of its grid's list lengths.
 pub const SWEEP_CONFIGURATIONS: CountLimit = CountLimit {
@@ -90,7 +87,10 @@ mod tests {
         assert!(SWEEP_TRIALS.check("trials", 1).is_ok());
         assert!(SWEEP_TRIALS.check("trials", 1_000_000).is_ok());
         let error = SWEEP_TRIALS.check("--trials", u64::MAX).unwrap_err().to_string();
-        assert!(error.starts_with("--trials: 18446744073709551615 is out of range: allowed 1..=1000000"), "{error}");
+        assert!(
+            error.starts_with("--trials: 18446744073709551615 is out of range: allowed 1..=1000000"),
+            "{error}"
+        );
         assert!(JOBS.check("--jobs", 0).is_err());
     }
 }

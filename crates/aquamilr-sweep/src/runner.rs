@@ -9,8 +9,8 @@ use aquamilr_sim::{Model, TickRecord, run_trial};
 use rayon::prelude::*;
 
 use crate::definition::{Plan, describe, trial_seed};
-use crate::limits::JOBS;
 use crate::error::SweepError;
+use crate::limits::JOBS;
 use crate::record::TrialRecord;
 
 /// Where finished trials go, from any worker thread: the shape of the tick [`Sink`]
@@ -56,7 +56,9 @@ pub fn check_starts(plan: &Plan, jobs: usize, done: &BTreeSet<(usize, usize)>) -
     let failed = thread_pool(jobs)?.install(|| {
         pending.par_iter().with_max_len(64).find_map_first(|&(configuration, trial)| {
             let trial_seed = trial_seed(seed, configuration, trial);
-            aquamilr_sim::place(&models[configuration], trial_seed).err().map(|error| (configuration, trial, trial_seed, error))
+            aquamilr_sim::place(&models[configuration], trial_seed)
+                .err()
+                .map(|error| (configuration, trial, trial_seed, error))
         })
     });
     match failed {

@@ -10,7 +10,8 @@ use crate::UsageError;
 /// Reads and validates a robot file; every error is the user's (exit 2) and names the file.
 pub fn load(path: &Path) -> anyhow::Result<RobotConfig> {
     let usage = |message: String| anyhow::Error::new(UsageError(anyhow::anyhow!(message)));
-    let text = read_text(path, bounded_read::DOCUMENT).map_err(|error| usage(format!("the robot file: {error}")))?;
+    let text =
+        read_text(path, bounded_read::DOCUMENT).map_err(|error| usage(format!("the robot file: {error}")))?;
     RobotConfig::from_json(&text).map_err(|error| usage(format!("robot file {}: {error}", path.display())))
 }
 

@@ -140,7 +140,9 @@ pub fn run(args: RobotRunArgs) -> anyhow::Result<()> {
     };
     eprintln!("{safety}");
     drop(log);
-    if let Err(error) = write_summary(&log_dir, &scenario, &robot, mode, &report, reason.as_deref(), duration_s) {
+    if let Err(error) =
+        write_summary(&log_dir, &scenario, &robot, mode, &report, reason.as_deref(), duration_s)
+    {
         anyhow::bail!(
             "the log could not be written ({error:#}); {safety}; the log in {} is incomplete",
             log_dir.display()
