@@ -54,7 +54,7 @@ fn out_of_range_values_name_key_and_range() {
     refused("{}", &["compliance.g=-0.5"], &["compliance.g", "[0, 10]"]);
     refused("{}", &["gait.amplitude_deg=95"], &["gait.amplitude_deg", "(0, 80]"]);
     refused("{}", &["gait.temporal_freq_hz=0"], &["gait.temporal_freq_hz", "(0, 5] Hz"]);
-    refused("{}", &["sim.dt_s=0"], &["sim.dt_s", "(0, 0.05] s"]);
+    refused("{}", &["sim.dt_s=0"], &["sim.dt_s", "[0.0001, 0.05] s"]);
     refused("{}", &["sim.dt_s=0.003"], &["sim.dt_s", "whole steps"]);
     refused("{}", &["body.joint_range_deg=88"], &["body.joint_range_deg", "monotonic"]);
     refused("{}", &["lattice.post_diameter_m=0.3"], &["lattice.post_diameter_m", "overlap"]);

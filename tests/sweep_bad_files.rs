@@ -33,7 +33,7 @@ fn bad_sweep_files_are_refused_before_any_trial() {
         &["compliance.gg", "unknown field"],
     );
     refused(sweep(serde_json::json!({"grid": {"compliance.g": []}})), &["grid.compliance.g", "empty"]);
-    refused(sweep(serde_json::json!({"trials": 0})), &["trials", ">= 1"]);
+    refused(sweep(serde_json::json!({"trials": 0})), &["trials", "allowed 1..="]);
     refused(sweep(serde_json::json!({"base": "missing.json"})), &["missing.json", "cannot read"]);
     refused(sweep(serde_json::json!({"grid": {"compliance.g": [0, -2]}})), &["compliance.g = -2", "[0, 10]"]);
     refused(sweep(serde_json::json!({"grids": {}})), &["grids", "unknown field"]);

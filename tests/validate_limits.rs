@@ -104,7 +104,7 @@ fn bad_input_exits_2() {
             vec!["gait.temporal_freq", "unknown field"],
         ),
         (vec![regular.as_str(), "--set", "gait.temporal_freq_hz=9"], vec!["gait.temporal_freq_hz"]),
-        (vec![regular.as_str(), "--trials", "0"], vec!["trials = 0"]),
+        (vec![regular.as_str(), "--trials", "0"], vec!["--trials", "0 is out of range"]),
         (vec![regular.as_str(), "--set", "control.rate_hz=10"], vec!["control.rate_hz = 10", "rate_hz = 20"]),
         (vec![regular.as_str(), "--robot", "no-such-robot.json"], vec!["no-such-robot.json"]),
         (vec!["no-such-scenario.json"], vec!["no-such-scenario.json"]),

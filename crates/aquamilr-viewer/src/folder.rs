@@ -9,10 +9,10 @@ use crate::error::ViewError;
 use crate::page::replay_html;
 use crate::replay::{ControllerSummary, HeadTrack, RecordSource, Replay, ReplayHeader, Scene, TickSeries};
 use crate::sweep_index::{ConfigurationCard, TrialZero, sweep_index_html};
+use aquamilr_files::csv_table::Table;
 use aquamilr_files::sweep_files::{summary_columns, sweep_json_plan, trajectory_path, varied_columns};
 use aquamilr_files::sweep_manifest::Setting;
 use aquamilr_files::write_atomically;
-use aquamilr_files::csv_table::Table;
 use aquamilr_files::{CsvTable, RunEnd, RunFile, RunMode, TrialFile};
 use aquamilr_report::figures::labels::{setting_text, settings_text};
 
@@ -44,7 +44,9 @@ pub fn folder_kind(dir: &Path) -> Result<FolderKind, ViewError> {
     if !dir.is_dir() {
         return Err(view_error(dir, "is not a folder"));
     }
-    let has = |name: &str| dir.join(name).is_file();
+    // Present, whatever it is: a FIFO or a device in a file's place is refused when it is read
+    // (`aquamilr_files::bounded_read`), naming it.
+    let has = |name: &str| dir.join(name).exists();
     let with_trajectory = |kind: FolderKind, marker: &str| {
         if has("trajectory.csv") {
             Ok(kind)
@@ -215,7 +217,7 @@ const TRIAL_COLUMNS: [&str; 5] = ["seed", "outcome", "distance_m", "duration_s",
 /// A sweep folder's index and one replay per configuration with a trajectory (trial 0's).
 fn sweep_pages(dir: &Path) -> Result<Vec<(PathBuf, String)>, ViewError> {
     for table in ["summary.csv", "trials.csv"] {
-        if !dir.join(table).is_file() {
+        if !dir.join(table).exists() {
             return Err(view_error(
                 dir,
                 format!(

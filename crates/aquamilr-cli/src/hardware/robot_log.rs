@@ -1,4 +1,4 @@
-//! The robot's `trajectory.csv`: the one tick-record writer of `aquamilr-io`
+//! The robot's `trajectory.csv`: the one tick-record writer of `aquamilr-files`
 //! ([`CsvSink`], layout [`Layout::RobotLog`]: the simulator's columns, filled wherever the
 //! robot measures the quantity, then `overrun_s` and `missed_reads`), flushed tick by tick so a
 //! crash keeps every tick before it, and stopping the run on Ctrl-C.
@@ -25,7 +25,8 @@ impl RobotLog {
     /// Creates `path` (refusing to replace a file) and writes the header.
     pub fn create(path: &Path, stop: StopRequest) -> anyhow::Result<Self> {
         let file = File::create_new(path).with_context(|| format!("creating {}", path.display()))?;
-        let csv = CsvSink::new(file, Layout::RobotLog, true)?;
+        let csv = CsvSink::new(file, Layout::RobotLog, true)
+            .with_context(|| format!("writing the header of {}", path.display()))?;
         Ok(Self { csv, stop, missing_since_s: Default::default() })
     }
 
