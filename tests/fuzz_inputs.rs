@@ -3,8 +3,10 @@
 //! extremes, wrong types, huge lists and strings; keys deleted, misspelt or added; nodes wrapped
 //! in arrays; the text truncated or a byte changed), each fed to the command that reads it. For
 //! every case the command must not panic, must exit 0, 1 or 2, must write nothing when it exits
-//! 2, and must name a key, an option or a file when it refuses. The draws come from ChaCha8
-//! seeded by `AQUAMILR_FUZZ_SEED` (default 22), printed, so a failing case can be replayed.
+//! 2 and name a key, an option or a file, and must say why when it exits 1 (a validation that
+//! FAILs, a run that failed). The draws come from ChaCha8
+//! seeded by `AQUAMILR_FUZZ_SEED` (default 22), printed, so a failing case can be replayed;
+//! `AQUAMILR_FUZZ_SHOW=1` prints every case's exit code and last line.
 
 mod fault_support;
 
@@ -17,10 +19,10 @@ use rand_chacha::ChaCha8Rng;
 use serde_json::{Value, json};
 
 /// Cases of each kind: a few hundred in all, well under a minute on two cores.
-const SCENARIO_CASES: usize = 120;
-const SWEEP_CASES: usize = 80;
-const CALIBRATION_CASES: usize = 40;
-const ROBOT_CASES: usize = 60;
+const SCENARIO_CASES: usize = 200;
+const SWEEP_CASES: usize = 120;
+const CALIBRATION_CASES: usize = 80;
+const ROBOT_CASES: usize = 100;
 
 #[derive(Clone, Debug)]
 enum Step {
@@ -263,13 +265,20 @@ fn check(case: &Case, number: usize, seed: u64) -> i32 {
     let replay =
         format!("case {number} ({}, AQUAMILR_FUZZ_SEED={seed}): {args:?} on\n{}", case.kind, case.files[0].1);
     let shown: String = run.stderr.chars().take(2000).collect();
+    if std::env::var_os("AQUAMILR_FUZZ_SHOW").is_some() {
+        println!("case {number} {}: exit {}: {}", case.kind, run.code, run.stderr.lines().last().unwrap_or(""));
+    }
     assert!(!run.stderr.contains("panicked"), "{replay}\npanicked: {shown}");
     assert!([0, 1, 2].contains(&run.code), "{replay}\nexit {}: {shown}", run.code);
     if run.code == 2 {
         assert_eq!(listing(dir.path()), before, "{replay}\nexit 2 wrote something: {shown}");
     }
-    if run.code != 0 {
+    if run.code == 2 {
         assert!(names_something(&run.stderr, case), "{replay}\nnames no key, option or file: {shown}");
+    }
+    if run.code == 1 {
+        // A run that failed (a validation's FAIL, an output): it says why.
+        assert!(run.stderr.contains("error: "), "{replay}\nexit 1 without a message: {shown}");
     }
     run.code
 }

@@ -68,7 +68,8 @@ fn serde_path_to_json(document: Value) -> Result<SweepDefinition, String> {
     }
     serde_path_to_error::deserialize(document).map_err(|error| {
         let key = error.path().to_string();
-        format!("{key}: {}", error.into_inner())
+        let message = error.into_inner().to_string();
+        if key == "." { message } else { format!("{key}: {message}") }
     })
 }
 
