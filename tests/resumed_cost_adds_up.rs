@@ -17,7 +17,7 @@ fn killed_and_resumed_the_cost_counts_every_trial_and_every_simulated_second() {
     let out = dir.path().join("out");
     let args = ["sweep", "sweep.json", "--jobs", "1", "--out", "out"];
     let killed_after = kill_once_journalled(&args, dir.path(), &out.join("journal.jsonl"), 6);
-    assert!(killed_after >= 6 && killed_after < 24, "killed mid-sweep after {killed_after} trials");
+    assert!((6..24).contains(&killed_after), "killed mid-sweep after {killed_after} trials");
 
     let resumed = aquamilr(&args, dir.path());
     assert!(resumed.status.success(), "{}", String::from_utf8_lossy(&resumed.stderr));
