@@ -2,7 +2,7 @@
 //! made by another model are recognised as stale. It covers the physics and the controller's
 //! core (`aquamilr-sim/src`, `aquamilr-control/src` outside the Dynamixel backend, whose
 //! scenario defaults live in those files too), the servo's facts (`aquamilr-xl430/src`, the
-//! defaults of `servo.*`), the vendored rapier's patch and manifest, and
+//! defaults of `servo.*`), the vendored rapier's two patches and manifest, and
 //! the versions of rapier and parry in `Cargo.lock`.
 
 use std::hash::Hasher;
@@ -33,6 +33,7 @@ fn main() {
     files(&root.join("crates/aquamilr-control/src"), &["dynamixel", "dynamixel.rs"], &mut sources);
     files(&root.join("crates/aquamilr-xl430/src"), &[], &mut sources);
     sources.push(root.join("vendor/rapier2d-f64/aquamilr.patch"));
+    sources.push(root.join("vendor/rapier2d-f64/speed.patch"));
     sources.push(root.join("vendor/rapier2d-f64/Cargo.toml"));
     sources.sort();
     let mut hasher = siphasher::sip::SipHasher13::new_with_keys(0, 0);

@@ -82,8 +82,26 @@ mod tests {
     #[test]
     fn every_number_reads_as_rusts_display() {
         for value in [
-            0.0, -0.0, 1.0, -1.0, 0.1, 0.3, 1e21, 1e22, 1.5e-7, 123456.0, 0.0001, 1e15, 1e16, 5e-324,
-            f64::MAX, f64::MIN_POSITIVE, 12345678901234567890.0, 0.30000000000000004, 2.5, 100.0,
+            0.0,
+            -0.0,
+            1.0,
+            -1.0,
+            0.1,
+            0.3,
+            1e21,
+            1e22,
+            1.5e-7,
+            123456.0,
+            0.0001,
+            1e15,
+            1e16,
+            5e-324,
+            f64::MAX,
+            f64::MIN_POSITIVE,
+            12345678901234567890.0,
+            0.30000000000000004,
+            2.5,
+            100.0,
         ] {
             assert_eq!(display(value), value.to_string(), "{value:e}");
         }
@@ -99,7 +117,11 @@ mod tests {
             if bits.is_finite() && display(bits) != bits.to_string() {
                 ties += 1;
                 let (ours, std) = (display(bits), bits.to_string());
-                assert_eq!((ours.parse::<f64>().unwrap(), ours.len()), (bits, std.len()), "{bits:e}: {ours} vs {std}");
+                assert_eq!(
+                    (ours.parse::<f64>().unwrap(), ours.len()),
+                    (bits, std.len()),
+                    "{bits:e}: {ours} vs {std}"
+                );
             }
         }
         assert!(ties < 200, "{ties} ties in 200000 patterns (59 seen)");

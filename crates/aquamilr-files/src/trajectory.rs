@@ -125,9 +125,10 @@ impl crate::csv_table::Table for TickTable<'_> {
     }
 
     fn column(&self, name: &str) -> Result<usize, crate::IoError> {
-        self.columns.iter().position(|column| column.name == name).ok_or_else(|| {
-            crate::csv_table::malformed(&self.path, format!("no column {name} in the header"))
-        })
+        self.columns
+            .iter()
+            .position(|column| column.name == name)
+            .ok_or_else(|| crate::csv_table::malformed(&self.path, format!("no column {name} in the header")))
     }
 
     fn number(&self, row: usize, column: usize) -> f64 {
