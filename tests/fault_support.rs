@@ -164,6 +164,15 @@ impl Tmpfs {
         assert!(probe.is_err(), "the tmpfs is full");
     }
 
+    /// Fills the filesystem, then frees `kib` KiB of it: room for the first small files a
+    /// command writes, none for its large ones.
+    pub fn fill_leaving(&self, kib: u64) {
+        self.fill();
+        let ballast = self.path().join("ballast");
+        let length = std::fs::metadata(&ballast).unwrap().len();
+        std::fs::OpenOptions::new().write(true).open(&ballast).unwrap().set_len(length - kib * 1024).unwrap();
+    }
+
     /// Makes the filesystem read-only (everything on it stays readable).
     pub fn make_read_only(&self) {
         let status = Command::new("mount").args(["-o", "remount,ro"]).arg(self.path()).status().unwrap();

@@ -42,7 +42,8 @@ fn run_on_a_full_disk() {
 #[test]
 fn sweep_on_a_full_disk() {
     let Some(disk) = Tmpfs::mount(256, "sweep_on_a_full_disk") else { return };
-    disk.fill();
+    // Room for the lock, definition.json and a journal line; none for a trajectory.
+    disk.fill_leaving(16);
     let work = tempfile::tempdir().unwrap();
     small_sweep(work.path(), 1, 5.0, 9);
     let out = disk.path().join("sweep");
@@ -53,7 +54,8 @@ fn sweep_on_a_full_disk() {
 #[test]
 fn calibrate_on_a_full_disk() {
     let Some(disk) = Tmpfs::mount(256, "calibrate_on_a_full_disk") else { return };
-    disk.fill();
+    // Room for the lock and a little more; not for definition.json or the outputs.
+    disk.fill_leaving(8);
     let work = tempfile::tempdir().unwrap();
     calibration_support::lattice_calibration(work.path());
     let out = disk.path().join("calibration");

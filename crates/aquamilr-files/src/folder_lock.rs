@@ -66,12 +66,14 @@ impl FolderLock {
             if !same {
                 continue;
             }
-            file.set_len(0)
+            let written = file
+                .set_len(0)
                 .and_then(|()| file.seek(SeekFrom::Start(0)))
                 .and_then(|_| writeln!(file, "{}", std::process::id()))
-                .and_then(|()| file.flush())
-                .map_err(write_error)?;
-            return Ok(Self { dir: dir.to_path_buf(), file });
+                .and_then(|()| file.flush());
+            let lock = Self { dir: dir.to_path_buf(), file };
+            // On failure (a full disk) the lock is dropped, and its file removed with it.
+            return written.map(|()| lock).map_err(write_error);
         }
     }
 
