@@ -266,7 +266,12 @@ fn check(case: &Case, number: usize, seed: u64) -> i32 {
         format!("case {number} ({}, AQUAMILR_FUZZ_SEED={seed}): {args:?} on\n{}", case.kind, case.files[0].1);
     let shown: String = run.stderr.chars().take(2000).collect();
     if std::env::var_os("AQUAMILR_FUZZ_SHOW").is_some() {
-        println!("case {number} {}: exit {}: {}", case.kind, run.code, run.stderr.lines().last().unwrap_or(""));
+        println!(
+            "case {number} {}: exit {}: {}",
+            case.kind,
+            run.code,
+            run.stderr.lines().last().unwrap_or("")
+        );
     }
     assert!(!run.stderr.contains("panicked"), "{replay}\npanicked: {shown}");
     assert!([0, 1, 2].contains(&run.code), "{replay}\nexit {}: {shown}", run.code);
