@@ -202,6 +202,12 @@ pub struct Cable {
     /// joint's cable mode).
     #[schemars(extend("x-range" = "[0, 100000]", "x-unit" = "N s/m"))]
     pub damping_n_s_per_m: f64,
+    /// Slack of every cable before it carries load, mm: the free play of its knots, its wrap on
+    /// the pulley and the PLA's creep (0: none). A joint held by both cables then has a free
+    /// play of `+- slack / lever` (lever ~22 mm: +-2.6 deg a mm). No measurement of the robot
+    /// exists; 0-5 mm is the defended range, a judgement (docs/mechanisms.md).
+    #[schemars(extend("x-range" = "[0, 20]", "x-unit" = "mm"))]
+    pub slack_mm: f64,
 }
 
 impl Default for Cable {
@@ -212,6 +218,7 @@ impl Default for Cable {
             lj_mm: geometry.lj_m * 1e3,
             stiffness_n_per_mm: 100.0,
             damping_n_s_per_m: 20.0,
+            slack_mm: 0.0,
         }
     }
 }

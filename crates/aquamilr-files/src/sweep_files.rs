@@ -125,9 +125,12 @@ impl SweepIdentity {
     /// The plan it records, expanded again from its definition over its base.
     pub fn plan(&self, path: &Path) -> Result<Plan, IoError> {
         let document = serde_json::to_value(&self.base_scenario).expect("a scenario always serializes");
-        let mut plan = Plan::new(self.definition.clone(), document)
-            .map_err(|e| IoError::Sweep { path: path.to_path_buf(), message: e.to_string() })?;
-        plan.shard = self.shard;
+        let invalid = |e: aquamilr_sweep::SweepError| IoError::Sweep {
+            path: path.to_path_buf(),
+            message: e.to_string(),
+        };
+        let mut plan = Plan::new(self.definition.clone(), document).map_err(invalid)?;
+        plan.shard = self.shard.map(|shard| shard.checked("shard")).transpose().map_err(invalid)?;
         Ok(plan)
     }
 }

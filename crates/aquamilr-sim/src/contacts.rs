@@ -1,14 +1,18 @@
 //! Which posts the hull presses and how hard: each post's contact force, the mean over a
 //! control period, from rapier's contact impulses.
 
-use rapier2d_f64::prelude::{ColliderSet, NarrowPhase};
+use rapier2d_f64::prelude::{ColliderSet, Group, NarrowPhase};
 
 pub use aquamilr_control::PostForce;
 
+/// Collision group of the posts.
+pub const POST_GROUP: Group = Group::GROUP_2;
+
 /// Contact impulses summed per post since the last [`PostContacts::take_mean`].
 ///
-/// A post's collider carries its index in `user_data` and has no parent body; every contact
-/// pair joins a segment to a post (segments collide with posts only).
+/// A post's collider carries its index in `user_data` and is in [`POST_GROUP`] (a fixed post
+/// has no body, a post that gives has one); every contact pair joins a segment to a post
+/// (segments collide with posts only).
 #[derive(Clone, Debug, PartialEq)]
 pub struct PostContacts {
     impulse_n_s: Vec<f64>,
@@ -31,7 +35,7 @@ impl PostContacts {
             let post = [pair.collider1, pair.collider2]
                 .into_iter()
                 .filter_map(|handle| colliders.get(handle))
-                .find(|collider| collider.parent().is_none())
+                .find(|collider| collider.collision_groups().memberships == POST_GROUP)
                 .map(|collider| collider.user_data as usize);
             if let Some(slot) = post.and_then(|index| self.impulse_n_s.get_mut(index)) {
                 *slot += impulse_n_s;

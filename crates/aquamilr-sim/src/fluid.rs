@@ -67,6 +67,103 @@ impl SegmentFluid {
     }
 }
 
+/// Which end of the body a segment is: the ends shed the water's momentum (Lighthill) and carry
+/// the end faces' pressure drag.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum BodyEnd {
+    /// The head segment: its front face leads; it is the trailing end while the body backs.
+    Head,
+    /// A segment between the two.
+    Middle,
+    /// The tail segment: the trailing end while the body swims forwards.
+    Tail,
+}
+
+/// The reactive forces that carrying the sideways added mass isotropically leaves out, and the
+/// ends' pressure drag (`fluid.added_mass_cross_terms`, `fluid.tail_flux`,
+/// `fluid.head_end_drag`, `fluid.tail_end_drag`).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Reactive {
+    /// Weight of Kirchhoff's cross terms, [0, 1].
+    pub cross_terms: f64,
+    /// Weight of Lighthill's momentum flux at the trailing end, [0, 1].
+    pub tail_flux: f64,
+    /// `rho C A / 2` of the head's end face, kg/m.
+    pub head_drag_kg_m: f64,
+    /// `rho C A / 2` of the tail's end face, kg/m.
+    pub tail_drag_kg_m: f64,
+}
+
+impl Reactive {
+    /// Whether it adds anything (a model without it steps exactly as before it existed).
+    pub fn is_active(&self) -> bool {
+        self.cross_terms != 0.0
+            || self.tail_flux != 0.0
+            || self.head_drag_kg_m != 0.0
+            || self.tail_drag_kg_m != 0.0
+    }
+}
+
+impl SegmentFluid {
+    /// The reactive forces on this segment moving at `u` along its axis and `w` along its left
+    /// normal (m/s) while turning at `omega` (rad/s), in its frame; `end` says whether it is the
+    /// head or the tail.
+    ///
+    /// The body carries the sideways added mass `m_lat` in its own mass and inertia and the model
+    /// removes `(m_lat - m_ax)` times the axial acceleration with a lagged force, so the water
+    /// applies `-(m_ax (u' - w omega), m_lat (w' + u omega))`. Kirchhoff's equations for the
+    /// water's momentum `(m_ax u, m_lat w)` give `-(m_ax u' - m_lat w omega, m_lat w' + m_ax u
+    /// omega)` and Munk's moment `-(m_lat - m_ax) u w`: missing are `dm w omega` along the axis,
+    /// `dm u omega` along the normal and the moment, `dm = m_lat - m_ax` (the cross terms). With
+    /// them the energy `(m + m_ax) u^2/2 + (m + m_lat) w^2/2 + (I + I_a) omega^2/2` is conserved.
+    ///
+    /// Lighthill's (1971) elongated-body thrust is the momentum shed at the trailing end: the water
+    /// leaves the body's reach with sideways momentum `m' w` per length at the rate `u`, and a
+    /// pressure term `m' w^2 / 2` acts along the axis: `F = m' (w^2/2 e_a - u w e_n)` at the tail
+    /// point (u > 0; `w` the tail point's normal speed, `m'` the sideways added mass per length),
+    /// mirrored at the head while the body backs. In the small-amplitude limit its mean is
+    /// Lighthill's thrust `m'/2 (h_t^2 - U^2 h_x^2)`.
+    ///
+    /// The end faces: `-rho C A u|u| / 2` along the axis of the head and of the tail.
+    pub fn reactive(&self, reactive: &Reactive, end: BodyEnd, u: f64, w: f64, omega: f64) -> SegmentDrag {
+        let dm = self.lateral_added_mass_kg - self.axial_added_mass_kg;
+        let cross = reactive.cross_terms;
+        let mut force = SegmentDrag {
+            axial_n: cross * dm * w * omega,
+            normal_n: cross * dm * u * omega,
+            torque_nm: -cross * dm * u * w,
+        };
+        let half = self.length_m / 2.0;
+        let per_length = self.lateral_added_mass_kg / self.length_m;
+        let flux = reactive.tail_flux * per_length;
+        match end {
+            BodyEnd::Tail => {
+                // The tail point is half a segment behind the centre.
+                let w_tail = w - omega * half;
+                if u > 0.0 {
+                    let normal = -flux * u * w_tail;
+                    force.axial_n += flux * 0.5 * w_tail * w_tail;
+                    force.normal_n += normal;
+                    force.torque_nm -= half * normal;
+                }
+                force.axial_n -= reactive.tail_drag_kg_m * u * u.abs();
+            }
+            BodyEnd::Head => {
+                let w_head = w + omega * half;
+                if u < 0.0 {
+                    let normal = flux * u * w_head;
+                    force.axial_n -= flux * 0.5 * w_head * w_head;
+                    force.normal_n += normal;
+                    force.torque_nm += half * normal;
+                }
+                force.axial_n -= reactive.head_drag_kg_m * u * u.abs();
+            }
+            BodyEnd::Middle => {}
+        }
+        force
+    }
+}
+
 /// Depth of a floating circle of diameter `diameter_m` whose immersed area is `fraction` of
 /// its cross-section, m (the projected height seen by a sideways flow).
 pub fn immersed_depth_m(diameter_m: f64, fraction: f64) -> f64 {

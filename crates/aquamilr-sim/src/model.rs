@@ -4,9 +4,10 @@
 
 use aquamilr_control::{CableGeometry, ControllerConfig, LoadSignal, SEGMENT_COUNT};
 
-use crate::fluid::{SegmentFluid, immersed_depth_m};
+use crate::fluid::{Reactive, SegmentFluid, immersed_depth_m};
 use crate::hull::{SegmentHull, hulls};
 use crate::rules::TrialRules;
+use crate::scenario::StartReading;
 use crate::servo::ServoModel;
 use crate::valid::ValidScenario;
 
@@ -45,15 +46,43 @@ pub struct Solver {
     pub length_unit_m: f64,
 }
 
+/// Friction in every hinge (`body.hinge_friction_nm`, `body.hinge_friction_m`): the torque a
+/// joint holds still against, `coulomb + per_tension x (left + right tension)`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct HingeFriction {
+    /// Coulomb part, N m.
+    pub coulomb_nm: f64,
+    /// Part per newton of the two cables' tension (friction coefficient x pin radius), m.
+    pub per_tension_m: f64,
+}
+
+/// Posts that give (`lattice.post_*`): each on a spring and damper to its suction cup, which
+/// slides past its breakaway force.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PostSupport {
+    /// Lateral stiffness at the waterline, N/m.
+    pub stiffness_n_per_m: f64,
+    /// Damping, N s/m (`2 zeta sqrt(k m)`).
+    pub damping_n_s_per_m: f64,
+    /// Effective mass, kg.
+    pub mass_kg: f64,
+    /// Force at which the cup slides (None: never), N.
+    pub breakaway_n: Option<f64>,
+}
+
 /// The start placement's rules (`trial.*`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Placement {
+    /// Inside the lattice or at its edge.
+    pub start: StartReading,
     /// The body's centre starts at least this far inside the region's edge, m.
     pub margin_m: f64,
     /// Least distance between the start hull and any post, m.
     pub clearance_m: f64,
     /// Start poses tried before giving up.
     pub attempts: u32,
+    /// A trial that fails (motor failure) before this time is placed again, s (0: never).
+    pub restart_failures_within_s: f64,
 }
 
 /// A scenario made ready to simulate.
@@ -85,6 +114,12 @@ pub struct Model {
     pub friction: f64,
     /// Hull-post restitution.
     pub restitution: f64,
+    /// Posts that give (None: fixed posts).
+    pub post_support: Option<PostSupport>,
+    /// Friction in the hinges (None: frictionless).
+    pub hinge_friction: Option<HingeFriction>,
+    /// The reactive forces and the ends' drag beyond the isotropic added mass (None: none).
+    pub reactive: Option<Reactive>,
     /// rapier's settings.
     pub solver: Solver,
     /// Physics steps per control tick.
@@ -146,6 +181,32 @@ impl Model {
             backdrive_torque_nm: servo.backdrive_torque_nm,
             cable_stiffness_n_per_m: scenario.cable.stiffness_n_per_mm * 1e3,
             cable_damping_n_s_per_m: scenario.cable.damping_n_s_per_m,
+            slack_m: scenario.cable.slack_mm * 1e-3,
+            thermal_continuous_fraction: servo
+                .overload_i2t
+                .then_some(aquamilr_xl430::CONTINUOUS_TORQUE_FRACTION),
+        };
+        let lattice = &scenario.lattice;
+        let post_support = (lattice.post_stiffness_n_per_m > 0.0).then(|| PostSupport {
+            stiffness_n_per_m: lattice.post_stiffness_n_per_m,
+            damping_n_s_per_m: 2.0
+                * lattice.post_damping_ratio
+                * (lattice.post_stiffness_n_per_m * lattice.post_mass_kg).sqrt(),
+            mass_kg: lattice.post_mass_kg,
+            breakaway_n: (lattice.post_breakaway_n > 0.0).then_some(lattice.post_breakaway_n),
+        });
+        let hinge_friction =
+            (body.hinge_friction_nm > 0.0 || body.hinge_friction_m > 0.0).then_some(HingeFriction {
+                coulomb_nm: body.hinge_friction_nm,
+                per_tension_m: body.hinge_friction_m,
+            });
+        // The end faces' immersed area: the immersed fraction of the hull's circle.
+        let end_area_m2 = fluid.immersed_fraction * std::f64::consts::PI * radius * radius;
+        let reactive = Reactive {
+            cross_terms: fluid.added_mass_cross_terms,
+            tail_flux: fluid.tail_flux,
+            head_drag_kg_m: 0.5 * fluid.density_kg_m3 * fluid.head_end_drag * end_area_m2,
+            tail_drag_kg_m: 0.5 * fluid.density_kg_m3 * fluid.tail_end_drag * end_area_m2,
         };
         let sim = &scenario.sim;
         let controller = scenario.controller().clone();
@@ -171,6 +232,9 @@ impl Model {
             post_radius_m: scenario.lattice.post_diameter_m / 2.0,
             friction: scenario.lattice.friction,
             restitution: scenario.lattice.restitution,
+            post_support,
+            hinge_friction,
+            reactive: reactive.is_active().then_some(reactive),
             solver: Solver {
                 dt_s: sim.dt_s,
                 substeps: sim.substeps,
@@ -184,6 +248,9 @@ impl Model {
             jam_window_ticks: (rules.jam_window_s * rate_hz).ceil() as usize,
             rules,
             placement: Placement {
+                start: scenario.trial.start,
+                restart_failures_within_s: scenario.trial.restart_failures_within_periods
+                    / scenario.gait.temporal_freq_hz,
                 margin_m: scenario.trial.start_margin_m,
                 clearance_m: scenario.trial.start_clearance_m,
                 attempts: scenario.trial.placement_attempts,

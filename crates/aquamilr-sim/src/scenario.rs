@@ -84,6 +84,17 @@ pub struct Body {
     /// Damping of the mechanical stop, N m s/rad (estimate).
     #[schemars(extend("x-range" = "[0, 10000]", "x-unit" = "N m s/rad"))]
     pub stop_damping_nms_per_rad: f64,
+    /// Coulomb friction torque of each PLA hinge, N m (0: none): a stiction row of the joint
+    /// that holds it still under less. Defended range 0.005-0.02 N m, of the order of the
+    /// water's torque on a passive joint (a judgement; docs/mechanisms.md).
+    #[schemars(extend("x-range" = "[0, 1]", "x-unit" = "N m"))]
+    pub hinge_friction_nm: f64,
+    /// The hinge friction's part proportional to the cables' tension, m: the friction
+    /// coefficient times the pin's radius (the two cables press the links together through the
+    /// pin). PLA on PLA or a steel pin in PLA (0.3-0.5) and a 1.5-5 mm pin: 0.5-2.5 mm, so a
+    /// defended range of 0.0005-0.002 m (0: none).
+    #[schemars(extend("x-range" = "[0, 0.01]", "x-unit" = "m"))]
+    pub hinge_friction_m: f64,
 }
 
 impl Default for Body {
@@ -97,6 +108,8 @@ impl Default for Body {
             sleeve_damping_nms_per_rad: 0.005,
             stop_stiffness_nm_per_rad: 500.0,
             stop_damping_nms_per_rad: 2.0,
+            hinge_friction_nm: 0.0,
+            hinge_friction_m: 0.0,
         }
     }
 }
@@ -131,6 +144,12 @@ pub struct Servo {
     /// Time at stall torque before the overload shutdown trips, s (estimate; not published).
     #[schemars(extend("x-range" = "(0, inf)", "x-unit" = "s"))]
     pub overload_time_s: f64,
+    /// The overload shutdown as thermal protection (an I^2 t integrator above ROBOTIS's
+    /// continuous torque, 0.2 of stall): it trips after `servo.overload_time_s` at stall,
+    /// `(1 - 0.04) / (f^2 - 0.04)` times that at a load f, never at or below 0.2. Off: a timer
+    /// that runs while the load is at least 99 % of stall and resets below (the default).
+    /// ROBOTIS: the error trips "when a high current flows for a few seconds".
+    pub overload_i2t: bool,
     /// Averaging window of the Present Load and Present PWM registers and of the overload
     /// timer, s (estimate: the firmware's filter is not published; 0.05 s is the lab's control
     /// period, so each reading is the mean over the tick before it); a whole number of
@@ -148,6 +167,7 @@ impl Default for Servo {
             saturation_error_deg: 15.6,
             backdrive_torque_nm: 0.05,
             overload_time_s: 1.0,
+            overload_i2t: false,
             load_window_s: 0.05,
         }
     }
@@ -177,6 +197,32 @@ pub struct Fluid {
     /// Immersed fraction of the hull's cross-section (floating at its axis: 0.5).
     #[schemars(extend("x-range" = "(0, 1]"))]
     pub immersed_fraction: f64,
+    /// Weight of Kirchhoff's cross terms of the anisotropic added mass (1: potential-flow strip
+    /// theory, the physical value; 0: the sideways added mass as if it were isotropic, which
+    /// applies a centripetal force the water does not exert and does not conserve the body's
+    /// and the water's energy). On each segment, `dm = m_lat - m_ax`: `dm w omega` along the
+    /// axis, `dm u omega` along the normal and Munk's moment `-dm u w` (u, w the axial and
+    /// normal speed, omega the turn rate). The default is 0, the model the committed results
+    /// were computed with; docs/mechanisms.md measures what 1 moves.
+    #[schemars(extend("x-range" = "[0, 1]"))]
+    pub added_mass_cross_terms: f64,
+    /// Weight of Lighthill's momentum flux at the trailing end (1: the water's sideways
+    /// momentum leaving attached at the tail, elongated-body theory; 0: none). The force at the
+    /// tail is `m' (w^2/2 e_a - u w e_n)`, m' the sideways added mass per length, u and w the
+    /// tail's axial and normal speed (at the head when the body backs). A blunt, heat-sealed,
+    /// half-immersed tail sheds less than the theory: 0.5-1 is the defended range. The default
+    /// is 0, as for `fluid.added_mass_cross_terms`.
+    #[schemars(extend("x-range" = "[0, 1]"))]
+    pub tail_flux: f64,
+    /// Pressure drag coefficient of the head's end face on its immersed area, along the head's
+    /// axis (0: none beyond `fluid.drag_axial`, which lumps the ends' form drag with the skin
+    /// friction). A rounded nose 0.3 to a flat face 1.0 is the defended range.
+    #[schemars(extend("x-range" = "[0, 2]"))]
+    pub head_end_drag: f64,
+    /// Base drag coefficient of the sealed tail on its immersed end area, along the tail's axis
+    /// (0: none beyond `fluid.drag_axial`); a cylinder's base in axial flow: 0.1-0.3.
+    #[schemars(extend("x-range" = "[0, 2]"))]
+    pub tail_end_drag: f64,
 }
 
 impl Default for Fluid {
@@ -188,6 +234,10 @@ impl Default for Fluid {
             added_mass_lateral: 1.0,
             added_mass_axial: 0.02,
             immersed_fraction: 0.5,
+            added_mass_cross_terms: 0.0,
+            tail_flux: 0.0,
+            head_end_drag: 0.0,
+            tail_end_drag: 0.0,
         }
     }
 }
@@ -268,6 +318,24 @@ pub struct Lattice {
     /// Restitution of a hull-post impact.
     #[schemars(extend("x-range" = "[0, 1]"))]
     pub restitution: f64,
+    /// Lateral stiffness of a post at the waterline, N/m (0: fixed posts, the default). A PVC
+    /// pipe on a suction cup rocks on the cup's rubber: 3e3-3e4 N/m (3.3 cm to 3.3 mm of lean
+    /// at 100 N). The paper says the posts kept "their shape and position without deformation
+    /// or displacement", which only the stiff end honours.
+    #[schemars(extend("x-range" = "[0, 10000000]", "x-unit" = "N/m"))]
+    pub post_stiffness_n_per_m: f64,
+    /// Damping ratio of a post on its stiffness (with `lattice.post_mass_kg`).
+    #[schemars(extend("x-range" = "[0, 10]"))]
+    pub post_damping_ratio: f64,
+    /// Effective mass of a leaning post, kg: the pipe (0.24 kg), the water inside it (1.2 kg)
+    /// and its added mass (1.3 kg), a third of it for a post rocking about its foot: ~1 kg.
+    #[schemars(extend("x-range" = "(0, 1000]", "x-unit" = "kg"))]
+    pub post_mass_kg: f64,
+    /// Force at which a post's suction cup slides, N (0: never). A cup holding ~100 N of vacuum
+    /// peels when the moment at its rim is exceeded: 15-60 N at the waterline. Needs
+    /// `lattice.post_stiffness_n_per_m` above 0.
+    #[schemars(extend("x-range" = "[0, 100000]", "x-unit" = "N"))]
+    pub post_breakaway_n: f64,
 }
 
 impl Default for Lattice {
@@ -284,6 +352,10 @@ impl Default for Lattice {
             posts_file: None,
             friction: 0.3,
             restitution: 0.1,
+            post_stiffness_n_per_m: 0.0,
+            post_damping_ratio: 0.1,
+            post_mass_kg: 1.0,
+            post_breakaway_n: 0.0,
         }
     }
 }
@@ -320,6 +392,42 @@ pub struct Trial {
     /// with the paper's 85 posts and about 4 s with 10,000.
     #[schemars(extend("x-range" = "[1, 100000]"))]
     pub placement_attempts: u32,
+    /// Where a trial starts: `inside` the lattice (the paper: "placed into the lattice with a
+    /// randomly selected position and orientation", the default) or at its `edge` (the head
+    /// 5 cm inside a random side, heading in within +-30 deg).
+    pub start: StartReading,
+    /// What counts as a traversal: leaving the region by `any_side` (the default), by the
+    /// `opposite` side (opposite an edge start, or the side an inside start heads for), or by
+    /// any side but the one an edge start entered by (`not_entry`). A trial that leaves by
+    /// another side ends as a timeout.
+    pub traverse: TraverseReading,
+    /// An operator who places the robot again when it fails (motor failure) within this many
+    /// gait periods of the start, gait periods (0: never, the default). The trial kept is the
+    /// first that does not; at most 10 attempts.
+    #[schemars(extend("x-range" = "[0, 10]", "x-unit" = "gait periods"))]
+    pub restart_failures_within_periods: f64,
+}
+
+/// Where a trial starts (`trial.start`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum StartReading {
+    /// Anywhere inside the lattice, clear of the posts, any heading.
+    Inside,
+    /// At a random side's edge, heading in.
+    Edge,
+}
+
+/// What counts as a traversal (`trial.traverse`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum TraverseReading {
+    /// Leaving the region by any side.
+    AnySide,
+    /// Leaving by the side opposite an edge start, or the side an inside start's heading faces.
+    Opposite,
+    /// Leaving by any side but the one an edge start entered by.
+    NotEntry,
 }
 
 impl Default for Trial {
@@ -331,6 +439,9 @@ impl Default for Trial {
             start_margin_m: 0.35,
             start_clearance_m: 0.005,
             placement_attempts: 10_000,
+            start: StartReading::Inside,
+            traverse: TraverseReading::AnySide,
+            restart_failures_within_periods: 0.0,
         }
     }
 }

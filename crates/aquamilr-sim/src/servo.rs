@@ -58,6 +58,11 @@ pub struct ServoModel {
     pub cable_stiffness_n_per_m: f64,
     /// Damping of a cable's stretch, N s/m.
     pub cable_damping_n_s_per_m: f64,
+    /// Slack of every cable before it carries load (`cable.slack_mm`), m.
+    pub slack_m: f64,
+    /// The overload as thermal protection (`servo.overload_i2t`): the continuous torque as a
+    /// fraction of stall above which the servo heats (`Some`), or a timer at stall (`None`).
+    pub thermal_continuous_fraction: Option<f64>,
 }
 
 impl ServoModel {
@@ -198,7 +203,8 @@ impl ServoModel {
     /// pulley at `state.length_m` driving towards `goal_m`.
     ///
     /// The cable is a stiff spring-damper (`k`, `c`) between the joint and the pulley; its
-    /// stretch is `s = L(alpha) - p` (negative: slack). Over the step, with `q'` the joint's rate
+    /// stretch is `s = L(alpha) - p - slack` (negative: slack; `slack` the free play of
+    /// `cable.slack_mm`). Over the step, with `q'` the joint's rate
     /// in the pull direction and `lambda` the lever, `s' = -lambda q' + v` and the pulley reels
     /// in at `v = v_0 (u - F / T_s)`; implicitly, `F = k s_n + (k dt + c) s'`, so
     /// `F = [k s_n + K v_0 u - K lambda q'] / (1 + K v_0 / T_s)` with `K = k dt + c`. The row is
@@ -213,7 +219,7 @@ impl ServoModel {
         dt_s: f64,
     ) -> BoundedRow {
         let lever = geometry.lever_arm_m(side, alpha_rad).max(1e-4);
-        let stretch = geometry.length_m(side, alpha_rad) - state.length_m;
+        let stretch = geometry.length_m(side, alpha_rad) - state.length_m - self.slack_m;
         let drive = self.drive(state.length_m, goal_m);
         let no_load = self.step_no_load_m_s(state.length_m, goal_m, dt_s);
         let stall = self.stall_tension_n();
@@ -280,7 +286,8 @@ pub struct ServoRegisters {
     pub present_pwm: f64,
     /// Mean cable tension over the window, N.
     pub tension_n: f64,
-    /// Time the servo has been held at stall so far, s.
+    /// Time the servo has been held at stall so far, s; as thermal protection
+    /// (`servo.overload_i2t`), the heat it has gathered, in seconds at stall.
     pub stall_time_s: f64,
 }
 
@@ -329,16 +336,30 @@ impl WindowSums {
     }
 
     /// The registers at the end of this window, given the previous ones (for the stall timer).
+    ///
+    /// The overload's clock: by default a timer that runs while the window's load is at least
+    /// [`STALL_FRACTION`] of stall and resets below. As thermal protection, an I^2 t integrator
+    /// `H' = (f^2 - f_c^2) / (1 - f_c^2)` (f the window's load over stall, f_c the continuous
+    /// fraction), never below 0: at stall it gathers a second a second, at a load f it trips
+    /// `(1 - f_c^2) / (f^2 - f_c^2)` times later, and at or below f_c never.
     pub fn close(&self, servo: &ServoModel, previous: &ServoRegisters) -> ServoRegisters {
         let time = self.time_s.max(f64::MIN_POSITIVE);
         let tension_n = self.tension_impulse_n_s / time;
         let torque_fraction = tension_n * servo.pulley_radius_m / servo.stall_torque_nm;
-        let stalled = torque_fraction >= STALL_FRACTION;
+        let stall_time_s = match servo.thermal_continuous_fraction {
+            None if torque_fraction >= STALL_FRACTION => previous.stall_time_s + self.time_s,
+            None => 0.0,
+            Some(continuous) => {
+                let f = torque_fraction.min(LINE_GUARD_STALLS);
+                let heating = (f * f - continuous * continuous) / (1.0 - continuous * continuous);
+                (previous.stall_time_s + heating * self.time_s).max(0.0)
+            }
+        };
         ServoRegisters {
             present_load: quantize(torque_fraction, LOAD_STEP),
             present_pwm: quantize(self.drive_s / time, PWM_STEP),
             tension_n,
-            stall_time_s: if stalled { previous.stall_time_s + self.time_s } else { 0.0 },
+            stall_time_s,
         }
     }
 }
@@ -356,6 +377,8 @@ mod tests {
             backdrive_torque_nm: 0.05,
             cable_stiffness_n_per_m: 1e5,
             cable_damping_n_s_per_m: 20.0,
+            slack_m: 0.0,
+            thermal_continuous_fraction: None,
         }
     }
 

@@ -17,8 +17,9 @@ use aquamilr_control::{Pose2, SEGMENT_COUNT};
 use crate::body::centred_poses;
 use crate::error::SimError;
 use crate::model::{Model, segment_hull};
-use crate::record::{Outcome, TrialResult};
+use crate::record::{Discard, Outcome, TrialResult};
 use crate::rules::Moment;
+use crate::scenario::StartReading;
 use crate::seed::{Stream, rng};
 use crate::world::World;
 
@@ -52,9 +53,18 @@ pub fn clear_of_posts(model: &Model, poses: &[Pose2; SEGMENT_COUNT], clearance_m
     })
 }
 
-/// Draws the start: the body in its t = 0 gait shape, its centre uniform in the region less
-/// `trial.start_margin_m`, its heading uniform, redrawn until clear of every post.
+/// How far inside its side an edge start puts the head segment's centre, m.
+pub const EDGE_START_INSET_M: f64 = 0.05;
+/// An edge start's heading: inward within this much, rad (30 deg).
+pub const EDGE_START_SPREAD_RAD: f64 = std::f64::consts::FRAC_PI_6;
+
+/// Draws the start: the body in its t = 0 gait shape, redrawn until clear of every post. Inside
+/// (`trial.start`, the default): its centre uniform in the region less `trial.start_margin_m`,
+/// its heading uniform. At the edge: a side drawn at random, the head segment's centre
+/// [`EDGE_START_INSET_M`] inside it in the side's middle half, heading in within
+/// [`EDGE_START_SPREAD_RAD`].
 pub fn place(model: &Model, seed: u64) -> Result<Start, SimError> {
+    use std::f64::consts::{FRAC_PI_2, PI};
     let placement = &model.placement;
     let [width, height] = model.rules.region_m;
     let margin = placement.margin_m;
@@ -62,9 +72,33 @@ pub fn place(model: &Model, seed: u64) -> Result<Start, SimError> {
     let lengths = model.segment_lengths_m();
     let mut rng = rng(seed, Stream::Placement);
     for _ in 0..placement.attempts {
-        let centre = [rng.random_range(margin..=width - margin), rng.random_range(margin..=height - margin)];
-        let heading = rng.random_range(-std::f64::consts::PI..std::f64::consts::PI);
-        let poses = centred_poses(&lengths, centre, heading, &alpha_rad);
+        let poses = match placement.start {
+            StartReading::Inside => {
+                let centre =
+                    [rng.random_range(margin..=width - margin), rng.random_range(margin..=height - margin)];
+                let heading = rng.random_range(-PI..PI);
+                centred_poses(&lengths, centre, heading, &alpha_rad)
+            }
+            StartReading::Edge => {
+                let side = rng.random_range(0..4u32);
+                let along = rng.random_range(0.25..=0.75);
+                let spread = rng.random_range(-EDGE_START_SPREAD_RAD..=EDGE_START_SPREAD_RAD);
+                let inset = EDGE_START_INSET_M;
+                let (head, inward) = match side {
+                    0 => ([along * width, inset], FRAC_PI_2),
+                    1 => ([width - inset, along * height], PI),
+                    2 => ([along * width, height - inset], -FRAC_PI_2),
+                    _ => ([inset, along * height], 0.0),
+                };
+                let mut poses = centred_poses(&lengths, [0.0, 0.0], inward + spread, &alpha_rad);
+                let shift = [head[0] - poses[0].x_m, head[1] - poses[0].y_m];
+                for pose in &mut poses {
+                    pose.x_m += shift[0];
+                    pose.y_m += shift[1];
+                }
+                poses
+            }
+        };
         if clear_of_posts(model, &poses, placement.clearance_m) {
             return Ok(Start { poses, alpha_rad });
         }
@@ -192,12 +226,15 @@ impl<S: Sink> Judge<'_, S> {
         let k = self.heads.len();
         let window = model.jam_window_ticks;
         let position = |pose: &Pose2| [pose.x_m, pose.y_m];
+        let start = self.heads.first().unwrap_or(&body.head);
         model.rules.decide(&Moment {
             t_s: tick.t_s,
             head_m: position(&body.head),
             head_window_before_m: (k >= window).then(|| position(&self.heads[k - window])),
             longest_stall_s: body.longest_stall_s,
             last: model.rules.out_of_time(tick.t_s),
+            start_head_m: position(start),
+            start_heading_rad: Some(start.heading_rad),
         })
     }
 }
@@ -217,16 +254,58 @@ impl<S: Sink> Sink for Judge<'_, S> {
     }
 }
 
+/// Placements an operator tries for one trial when `trial.restart_failures_within_periods` is
+/// set: the first, and up to nine more.
+pub const MAX_PLACEMENTS: u64 = 10;
+
+/// The seed of placement `attempt` (1, 2, ...) of trial seed `seed`, when the operator places the
+/// robot again.
+pub fn replacement_seed(seed: u64, attempt: u64) -> u64 {
+    seed.wrapping_mul(0x9E37_79B9_7F4A_7C15).wrapping_add(attempt)
+}
+
 /// Runs one trial with trial seed `seed`: the control loop on the simulated robot, judged
 /// (traversed, jammed, motor failure, timeout) after every tick; every tick goes to `sink`.
+///
+/// With `trial.restart_failures_within_periods`, an operator who sees a motor failure within
+/// that time places the robot again: each placement is first run that long with nothing
+/// recorded, and the trial is the first placement ([`replacement_seed`]) that does not fail so
+/// early (or the last of [`MAX_PLACEMENTS`]), run again from its start into `sink`. Its result
+/// keeps the trial's seed.
 pub fn run_trial<S: Sink>(model: &Model, seed: u64, sink: &mut S) -> Result<TrialResult, SimError>
+where
+    S::Error: std::fmt::Display,
+{
+    let window_s = model.placement.restart_failures_within_s;
+    let mut placement_seed = seed;
+    if window_s > 0.0 {
+        for attempt in 1..MAX_PLACEMENTS {
+            let early = run_placement(model, placement_seed, &mut Discard, window_s)?;
+            if early.is_none_or(|result| result.outcome != Outcome::MotorFailure) {
+                break;
+            }
+            placement_seed = replacement_seed(seed, attempt);
+        }
+    }
+    let result = run_placement(model, placement_seed, sink, f64::INFINITY)?
+        .ok_or(SimError::Stopped { t_s: model.rules.max_time_s })?;
+    Ok(TrialResult { seed, ..result })
+}
+
+/// Runs placement seed `seed` until the rules decide or `until_s` has passed (then None).
+fn run_placement<S: Sink>(
+    model: &Model,
+    seed: u64,
+    sink: &mut S,
+    until_s: f64,
+) -> Result<Option<TrialResult>, SimError>
 where
     S::Error: std::fmt::Display,
 {
     let mut controller = controller(model);
     let mut robot = SimRobot::from_world(model, start_world(model, seed)?);
     let mut judge = Judge { model, sink, heads: Vec::new(), decided: None };
-    let schedule = Schedule { rate_hz: model.rate_hz, duration_s: f64::INFINITY };
+    let schedule = Schedule { rate_hz: model.rate_hz, duration_s: until_s };
     let report = control_loop::run(&mut controller, &mut robot, schedule, &mut judge);
     let t_s = schedule.time_s(report.ticks_run);
     match report.end {
@@ -235,11 +314,11 @@ where
         LoopEnd::Completed | LoopEnd::Stopped { .. } => {}
     }
     let Some((outcome, duration_s, end)) = judge.decided else {
-        return Err(SimError::Stopped { t_s });
+        return if until_s.is_finite() { Ok(None) } else { Err(SimError::Stopped { t_s }) };
     };
     let start = judge.heads.first().copied().unwrap_or(end);
     let distance_m = start.distance_m(&end);
-    Ok(TrialResult {
+    Ok(Some(TrialResult {
         seed,
         outcome,
         start,
@@ -248,5 +327,5 @@ where
         duration_s,
         mean_speed_m_s: if duration_s > 0.0 { distance_m / duration_s } else { 0.0 },
         steps: robot.steps,
-    })
+    }))
 }

@@ -8,7 +8,7 @@ use serde::Serialize;
 
 use crate::error::SimError;
 use crate::lattice::post_centres;
-use crate::scenario::{Layout, Scenario};
+use crate::scenario::{Layout, Scenario, StartReading, TraverseReading};
 
 /// A scenario that passed every check, with the controller it compiles to and its posts. Only
 /// [`Scenario::validate`] makes one; it reads as the [`Scenario`] it holds.
@@ -61,6 +61,10 @@ impl ValidScenario {
 /// `lattice.posts`): every start pose and every step checks the hull against them, and a list's
 /// overlaps are checked pair by pair (50 million pairs at 10,000).
 pub const MAX_POSTS: usize = 10_000;
+
+/// The most posts that give (`lattice.post_stiffness_n_per_m` above 0): each is a body on a
+/// spring of its own that the solver steps (asleep until touched).
+pub const MAX_MOVABLE_POSTS: usize = 1_000;
 
 /// The most control ticks a trial may run (`trial.max_time_s` x `control.rate_hz`): a trial's
 /// ticks are held in memory (~6.5 kB each) and written as rows of trajectory.csv (~1.3 kB).
@@ -263,6 +267,22 @@ impl Scenario {
             }
         }
 
+        if lattice.post_breakaway_n > 0.0 && lattice.post_stiffness_n_per_m == 0.0 {
+            return Err(SimError::scenario(
+                "lattice.post_breakaway_n",
+                format!(
+                    "{} N needs posts that give: set lattice.post_stiffness_n_per_m above 0 (fixed posts never slide)",
+                    lattice.post_breakaway_n
+                ),
+            ));
+        }
+        if self.trial.traverse == TraverseReading::NotEntry && self.trial.start != StartReading::Edge {
+            return Err(SimError::scenario(
+                "trial.traverse",
+                "\"not_entry\" needs trial.start = \"edge\" (an inside start enters by no side)",
+            ));
+        }
+
         self.check_cost()?;
 
         let margin = self.trial.start_margin_m;
@@ -275,6 +295,15 @@ impl Scenario {
             ));
         }
         let posts_m = post_centres(lattice)?;
+        if lattice.post_stiffness_n_per_m > 0.0 && posts_m.len() > MAX_MOVABLE_POSTS {
+            return Err(SimError::scenario(
+                "lattice.post_stiffness_n_per_m",
+                format!(
+                    "posts that give are bodies of their own: allowed for at most {MAX_MOVABLE_POSTS} posts, the lattice holds {}",
+                    posts_m.len()
+                ),
+            ));
+        }
         Ok(ValidScenario { scenario: self, controller, posts_m })
     }
 }
@@ -347,7 +376,7 @@ mod tests {
             (json!({"servo": {"backdrive_torque_nm": 2}}), "servo.backdrive_torque_nm", "stall_torque_nm"),
             (json!({"fluid": {"added_mass_axial": 2}}), "fluid.added_mass_axial", "added_mass_lateral"),
             (json!({"sim": {"substeps": 0}}), "sim.substeps", "[1, 64]"),
-            (json!({"trial": {"placement_attempts": 0}}), "trial.placement_attempts", ">= 1"),
+            (json!({"trial": {"placement_attempts": 0}}), "trial.placement_attempts", "[1, 100000]"),
             (json!({"trial": {"start_margin_m": 1.5}}), "trial.start_margin_m", "half the smaller side"),
             (json!({"servo": {"overload_time_s": 0}}), "servo.overload_time_s", "> 0 s"),
         ];

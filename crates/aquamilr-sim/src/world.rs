@@ -8,12 +8,17 @@
 //!    rapier joint motor with one-sided bounds (vendored patch) on its own impulse joint
 //!    between the two segments, warm-started from the force it applied in the last step.
 //!    rapier solves the rows with the pins and the posts, implicitly;
-//! 2. drag, the along-axis added-mass correction and the sleeve's spring and damper are
+//!    With hinge friction every pin has a fourth row, a stiction row bounded by the friction
+//!    torque;
+//! 2. drag, the along-axis added-mass correction, the reactive forces the isotropic added mass
+//!    leaves out (Kirchhoff's cross terms, Lighthill's flux at the trailing end, the end faces'
+//!    drag: [`crate::fluid::SegmentFluid::reactive`]) and the sleeve's spring and damper are
 //!    applied to every segment;
 //! 3. rapier integrates;
 //! 4. each cable's tension is read back from the impulse the solver applied through its row
 //!    over the step, every pulley moves as its servo's line and back-drive friction say under
-//!    that tension, and the servos' register windows accumulate.
+//!    that tension, and the servos' register windows accumulate; a post that gives and was
+//!    pushed past its breakaway force has its suction cup moved (see [`World::new`]).
 //!
 //! The joints are impulse joints (maximal coordinates, warm-started): each body keeps its own
 //! momentum, and joint and contact impulses are equal and opposite, so the body's momentum
@@ -36,14 +41,26 @@ use rapier2d_f64::prelude::*;
 
 use aquamilr_control::{Pose2, SEGMENT_COUNT};
 
-use crate::contacts::{PostContacts, PostForce};
+use crate::contacts::{POST_GROUP, PostContacts, PostForce};
+use crate::fluid::BodyEnd;
 use crate::model::{Model, segment_hull};
 use crate::servo::{BoundedRow, CableState, ServoRegisters, WindowSums, stop_row};
 
 /// Collision group of the body's segments (they collide with posts only).
 const BODY_GROUP: Group = Group::GROUP_1;
-/// Collision group of the posts.
-const POST_GROUP: Group = Group::GROUP_2;
+
+/// Damping of the hinge-friction row, N m s/rad: a joint under less torque than its friction
+/// creeps at that torque over this (under a milliradian a second at 0.01 N m); numerical, stiff
+/// against the water's and the sleeve's torques, and implicit.
+pub const HINGE_STICTION_DAMPING_NMS: f64 = 10.0;
+
+/// A post that gives: its body, the spring to its suction cup, and where the cup is.
+#[derive(Clone, Copy, Debug)]
+struct MovablePost {
+    body: RigidBodyHandle,
+    spring: ImpulseJointHandle,
+    anchor_m: [f64; 2],
+}
 
 /// The rows of one joint, in the order of its impulse joints.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -88,6 +105,10 @@ pub struct World {
     time_s: f64,
     /// Every segment's pose after the last step (read back from rapier once per step).
     poses: [Pose2; SEGMENT_COUNT],
+    /// With hinge friction, each pin's stiction row and the torque it applied last step, N m.
+    friction: Option<([ImpulseJointHandle; JOINT_COUNT], [f64; JOINT_COUNT])>,
+    /// Posts that give, in post order (empty: fixed posts).
+    movable_posts: Vec<MovablePost>,
 }
 
 /// The joints' angles and rates, rad and rad/s.
@@ -144,14 +165,47 @@ impl World {
             ));
             physics.insert(body, collider).0
         });
+        // Fixed posts are colliders without a body. A post that gives is a body of its effective
+        // mass (rotation locked) on a spring-damper to its suction cup: a generic joint from a
+        // fixed ground body with two linear position motors (`F = -k d - c d'`, implicit), capped
+        // at the breakaway force within the step; past it the cup slides (after the step).
+        let ground = model.post_support.map(|_| physics.insert_body(RigidBodyBuilder::fixed()));
+        let mut movable_posts = Vec::new();
         for (index, centre) in model.posts_m.iter().enumerate() {
             let post = ColliderBuilder::ball(model.post_radius_m)
-                .translation(Vector::new(centre[0], centre[1]))
                 .user_data(index as u128)
                 .friction(model.friction)
                 .restitution(model.restitution)
                 .collision_groups(InteractionGroups::new(POST_GROUP, BODY_GROUP, InteractionTestMode::And));
-            physics.insert_collider(post, None);
+            match (model.post_support, ground) {
+                (Some(support), Some(ground)) => {
+                    let body = RigidBodyBuilder::dynamic()
+                        .translation(Vector::new(centre[0], centre[1]))
+                        .lock_rotations()
+                        .additional_mass(support.mass_kg);
+                    let body = physics.insert(body, post.density(0.0)).0;
+                    let mut spring = GenericJointBuilder::new(JointAxesMask::empty())
+                        .local_anchor1(Vector::new(centre[0], centre[1]))
+                        .local_anchor2(Vector::ZERO)
+                        .contacts_enabled(false);
+                    for axis in [JointAxis::LinX, JointAxis::LinY] {
+                        spring = spring.motor_model(axis, MotorModel::ForceBased).motor_position(
+                            axis,
+                            0.0,
+                            support.stiffness_n_per_m,
+                            support.damping_n_s_per_m,
+                        );
+                        if let Some(breakaway) = support.breakaway_n {
+                            spring = spring.motor_max_force(axis, breakaway);
+                        }
+                    }
+                    let spring = physics.insert_impulse_joint(ground, body, spring);
+                    movable_posts.push(MovablePost { body, spring, anchor_m: *centre });
+                }
+                _ => {
+                    physics.insert_collider(post.translation(Vector::new(centre[0], centre[1])), None);
+                }
+            }
         }
 
         let joints: [[ImpulseJointHandle; ROWS]; JOINT_COUNT] = std::array::from_fn(|j| {
@@ -171,6 +225,17 @@ impl World {
                 physics.insert_impulse_joint(ahead, behind, row)
             });
             [pin, rows[0], rows[1]]
+        });
+        let friction = model.hinge_friction.map(|_| {
+            let rows = std::array::from_fn(|j| {
+                let row = GenericJointBuilder::new(JointAxesMask::empty())
+                    .local_anchor1(Vector::new(-model.segments[j].length_m / 2.0, 0.0))
+                    .local_anchor2(Vector::new(model.segments[j + 1].length_m / 2.0, 0.0))
+                    .motor_model(JointAxis::AngX, MotorModel::ForceBased)
+                    .contacts_enabled(false);
+                physics.insert_impulse_joint(segments[j], segments[j + 1], row)
+            });
+            (rows, [0.0; JOINT_COUNT])
         });
 
         let cables = std::array::from_fn(|j| {
@@ -199,6 +264,8 @@ impl World {
             post_contacts: PostContacts::new(model.posts_m.len()),
             time_s: 0.0,
             poses: *poses,
+            friction,
+            movable_posts,
         }
         .with_poses_read()
     }
@@ -281,6 +348,35 @@ impl World {
         self.segment_velocity
     }
 
+    /// Every post's displacement from its grid point, m: nothing for fixed posts, the lean and
+    /// any slide of a post that gives.
+    pub fn post_displacements_m(&self, model: &Model) -> Vec<[f64; 2]> {
+        self.movable_posts
+            .iter()
+            .zip(&model.posts_m)
+            .map(|(post, centre)| {
+                let at = self.physics.bodies[post.body].translation();
+                [at.x - centre[0], at.y - centre[1]]
+            })
+            .collect()
+    }
+
+    /// Applies an external force on post `post` (a post that gives; nothing for a fixed post).
+    /// It stays until changed; for tests and probes, N.
+    pub fn apply_post_force(&mut self, post: usize, force_n: [f64; 2]) {
+        if let Some(movable) = self.movable_posts.get(post) {
+            let body = &mut self.physics.bodies[movable.body];
+            body.reset_forces(true);
+            body.add_force(Vector::new(force_n[0], force_n[1]), true);
+        }
+    }
+
+    /// The torque each hinge's friction applied on its joint over the last step, N m (zeros
+    /// without hinge friction).
+    pub fn hinge_friction_torques_nm(&self) -> [f64; JOINT_COUNT] {
+        self.friction.map(|(_, torque)| torque).unwrap_or([0.0; JOINT_COUNT])
+    }
+
     /// Mean post contact force since the last call (sum of every contact's force), N.
     pub fn take_mean_contact_force_n(&mut self) -> f64 {
         let mean =
@@ -361,6 +457,19 @@ impl World {
                     (-self.row_torque_nm[j][k]).clamp(least, most) * dt_solver;
             }
             self.rows[j] = rows;
+            if let (Some((handles, torque)), Some(friction)) = (&self.friction, model.hinge_friction) {
+                // The stiction row: holds the joint still (rate 0) with up to the friction torque,
+                // its tension part from the step before's tensions.
+                let limit = friction.coulomb_nm
+                    + friction.per_tension_m * (cables.left.tension_n + cables.right.tension_n);
+                let joint =
+                    &mut self.physics.impulse_joints.get_mut(handles[j], false).expect("joint exists").data;
+                joint
+                    .set_motor(JointAxis::AngX, 0.0, 0.0, 0.0, HINGE_STICTION_DAMPING_NMS)
+                    .set_motor_force_bounds(JointAxis::AngX, -limit, limit);
+                joint.motors[JointAxis::AngX as usize].impulse =
+                    (-torque[j]).clamp(-limit, limit) * dt_solver;
+            }
         }
 
         let velocities_before = self.segment_velocities();
@@ -374,9 +483,21 @@ impl World {
             let drag = segment.fluid.drag(axial_speed, normal_speed, omega);
             let correction = (segment.fluid.lateral_added_mass_kg - segment.fluid.axial_added_mass_kg)
                 * self.axial_accel_m_s2[k];
-            let axial = drag.axial_n + correction;
-            // A torque about joint j is +torque on the segment behind it, -torque on the one ahead.
+            let mut axial = drag.axial_n + correction;
+            let mut normal_force = drag.normal_n;
             let mut torque = drag.torque_nm;
+            if let Some(reactive) = &model.reactive {
+                let end = match k {
+                    0 => BodyEnd::Head,
+                    k if k == SEGMENT_COUNT - 1 => BodyEnd::Tail,
+                    _ => BodyEnd::Middle,
+                };
+                let extra = segment.fluid.reactive(reactive, end, axial_speed, normal_speed, omega);
+                axial += extra.axial_n;
+                normal_force += extra.normal_n;
+                torque += extra.torque_nm;
+            }
+            // A torque about joint j is +torque on the segment behind it, -torque on the one ahead.
             if k > 0 {
                 torque += joint_torque[k - 1];
             }
@@ -388,8 +509,8 @@ impl World {
             body.reset_torques(false);
             body.add_force(
                 Vector::new(
-                    axial * axis[0] + drag.normal_n * normal[0],
-                    axial * axis[1] + drag.normal_n * normal[1],
+                    axial * axis[0] + normal_force * normal[0],
+                    axial * axis[1] + normal_force * normal[1],
                 ),
                 false,
             );
@@ -398,6 +519,15 @@ impl World {
 
         self.physics.step();
         self.time_s += dt;
+        if let Some((handles, torque)) = &mut self.friction {
+            for j in 0..JOINT_COUNT {
+                let data = &self.physics.impulse_joints.get(handles[j]).expect("joint exists").data;
+                torque[j] = -data.motors[JointAxis::AngX as usize].impulse / dt_solver;
+            }
+        }
+        if let Some(breakaway) = model.post_support.and_then(|support| support.breakaway_n) {
+            self.slide_posts(breakaway / model.post_support.map_or(1.0, |s| s.stiffness_n_per_m));
+        }
 
         let after = self.read_segment_poses();
         self.poses = after;
@@ -447,6 +577,27 @@ impl World {
         let impulse = self.post_contacts.add_step(&self.physics.narrow_phase, &self.physics.colliders, dt);
         self.contact_impulse_n_s += impulse;
         self.contact_time_s += dt;
+    }
+}
+
+impl World {
+    /// Suction cups pushed past their breakaway force slide: a post displaced from its cup by
+    /// more than `elastic_m` (breakaway over stiffness) has the cup follow it until the spring
+    /// carries the breakaway force again (elastic-perfectly-plastic).
+    fn slide_posts(&mut self, elastic_m: f64) {
+        for post in &mut self.movable_posts {
+            let at = self.physics.bodies[post.body].translation();
+            let (dx, dy) = (at.x - post.anchor_m[0], at.y - post.anchor_m[1]);
+            let reach = dx.hypot(dy);
+            if reach > elastic_m {
+                let slide = 1.0 - elastic_m / reach;
+                post.anchor_m[0] += dx * slide;
+                post.anchor_m[1] += dy * slide;
+                let spring =
+                    &mut self.physics.impulse_joints.get_mut(post.spring, true).expect("joint exists").data;
+                spring.set_local_anchor1(Vector::new(post.anchor_m[0], post.anchor_m[1]));
+            }
+        }
     }
 }
 

@@ -71,6 +71,14 @@ pub const CALIBRATION_TRIALS: CountLimit = CountLimit {
     why: "every evaluation runs them for every target configuration: 1000 trials of 7 configurations are about 4 minutes of a 2-core machine per evaluation",
 };
 
+/// Targets of a calibration (`targets`): each is a term of the objective and may add a
+/// configuration simulated at every evaluation.
+pub const CALIBRATION_TARGETS: CountLimit = CountLimit {
+    low: 1,
+    high: 1000,
+    why: "each target is a term of the objective and may add a configuration simulated at every evaluation",
+};
+
 /// Fitted evaluations of a calibration (`--budget`).
 pub const CALIBRATION_BUDGET: CountLimit = CountLimit {
     low: 1,

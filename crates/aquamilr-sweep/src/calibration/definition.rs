@@ -358,6 +358,12 @@ impl Calibration {
     /// every configuration's scenario at both ends of every range.
     pub fn new(definition: CalibrationDefinition, inputs: CalibrationInputs) -> Result<Self, SweepError> {
         crate::limits::CALIBRATION_TRIALS.check("trials", definition.trials as u64)?;
+        if definition.targets.len() as u64 > crate::limits::CALIBRATION_TARGETS.high {
+            return Err(definition_error(
+                "targets",
+                crate::limits::CALIBRATION_TARGETS.refusal(format!("{} targets", definition.targets.len())),
+            ));
+        }
         if definition.free.is_empty() {
             return Err(definition_error(
                 "free",

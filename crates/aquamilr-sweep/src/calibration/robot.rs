@@ -74,6 +74,9 @@ pub fn tracked_outcome(
             head_window_before_m: before.map(position),
             longest_stall_s: if last && overload { f64::INFINITY } else { 0.0 },
             last,
+            start_head_m: position(first),
+            // A head track has no heading: an inside start may then leave by any side.
+            start_heading_rad: None,
         };
         if let Some(outcome) = rules.decide(&moment) {
             let distance = (sample.x_m - first.x_m).hypot(sample.y_m - first.y_m);
