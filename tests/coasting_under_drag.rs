@@ -11,10 +11,17 @@ use aquamilr_sim::body::Pose2;
 use support::{mean_velocity, model, slack_goals, world_at};
 
 fn coast(direction: [f64; 2], added_mass_lateral: f64) -> (f64, f64) {
+    let (simulated, analytic, _) = coast_with_ends(direction, added_mass_lateral, [0.0, 0.0]);
+    (simulated, analytic)
+}
+
+/// As [`coast`], with the head's and the tail's end-face drag coefficients `ends`; also the
+/// analytic speed at the same time had the ends no drag.
+fn coast_with_ends(direction: [f64; 2], added_mass_lateral: f64, ends: [f64; 2]) -> (f64, f64, f64) {
     let model = model(serde_json::json!({
         "lattice": {"layout": "none"},
         "body": {"sleeve_stiffness_nm_per_rad": 0.0, "sleeve_damping_nms_per_rad": 0.0},
-        "fluid": {"added_mass_lateral": added_mass_lateral},
+        "fluid": {"added_mass_lateral": added_mass_lateral, "head_end_drag": ends[0], "tail_end_drag": ends[1]},
     }));
     let straight = [0.0; 5];
     let mut world =
@@ -32,6 +39,10 @@ fn coast(direction: [f64; 2], added_mass_lateral: f64) -> (f64, f64) {
             (s.mass_kg + added, k)
         })
         .fold((0.0, 0.0), |(m, k), (dm, dk)| (m + dm, k + dk));
+    // The end faces, `rho C A / 2` each, act along the axis only.
+    let ends_drag = model.reactive.map_or(0.0, |r| r.head_drag_kg_m + r.tail_drag_kg_m);
+    let body_drag = drag;
+    let drag = if sideways { drag } else { drag + ends_drag };
     let half_time = inertia / (drag * v0);
     let steps = (half_time / model.dt_s()).round() as usize;
     for _ in 0..steps {
@@ -39,8 +50,9 @@ fn coast(direction: [f64; 2], added_mass_lateral: f64) -> (f64, f64) {
     }
     let v = mean_velocity(&world);
     let along = v[0] * direction[0] + v[1] * direction[1];
-    let analytic = v0 / (1.0 + drag * v0 * (steps as f64 * model.dt_s()) / inertia);
-    (along, analytic)
+    let t_s = steps as f64 * model.dt_s();
+    let analytic = v0 / (1.0 + drag * v0 * t_s / inertia);
+    (along, analytic, v0 / (1.0 + body_drag * v0 * t_s / inertia))
 }
 
 #[test]
@@ -68,4 +80,17 @@ fn coasting_stays_right_with_added_mass_twice_the_body_mass() {
         let (simulated, analytic) = coast(direction, 2.0);
         assert!((simulated / analytic - 1.0).abs() < 0.02, "{direction:?}: {simulated} vs {analytic}");
     }
+}
+
+#[test]
+fn the_end_faces_add_their_drag_along_the_axis() {
+    // A flat head and a cylinder's base (1.0 and 0.3): the along-axis decay with their
+    // rho C A / 2 added to the axial drag; sideways they add nothing.
+    for direction in [[1.0, 0.0], [0.0, 1.0]] {
+        let (simulated, analytic, _) = coast_with_ends(direction, 1.0, [1.0, 0.3]);
+        assert!((simulated / analytic - 1.0).abs() < 0.02, "{direction:?}: {simulated} vs {analytic}");
+    }
+    // And they matter: along the axis the body is well below the decay without them.
+    let (simulated, _, without_ends) = coast_with_ends([1.0, 0.0], 1.0, [1.0, 0.3]);
+    assert!(simulated < 0.9 * without_ends, "{simulated} against {without_ends} without the ends");
 }

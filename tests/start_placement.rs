@@ -40,3 +40,38 @@ fn a_lattice_with_no_room_is_a_clear_error() {
     assert!(matches!(error, SimError::Placement { attempts: 200, .. }));
     assert!(error.to_string().contains("trial.placement_attempts"), "{error}");
 }
+
+#[test]
+fn an_edge_start_puts_the_head_just_inside_a_side_heading_in() {
+    use aquamilr_sim::trial::{EDGE_START_INSET_M, EDGE_START_SPREAD_RAD};
+    use std::f64::consts::{FRAC_PI_2, PI};
+    let scenario = Scenario::from_value(serde_json::json!({"trial": {"start": "edge"}})).unwrap();
+    let model = Model::new(&scenario);
+    let [width, height] = model.rules.region_m;
+    let gait = model.controller.gait.suggested_angles_rad(0.0);
+    let mut sides = [0usize; 4];
+    for seed in 0..60 {
+        let start = place(&model, seed).unwrap();
+        assert!(clear_of_posts(&model, &start.poses, scenario.trial.start_clearance_m));
+        assert_eq!(start.alpha_rad, gait);
+        let head = start.poses[0];
+        let near = |value: f64, target: f64| (value - target).abs() < 1e-9;
+        // The side the head is inset from, the inward normal, and where along the side it is.
+        let (side, inward, along) = if near(head.y_m, EDGE_START_INSET_M) {
+            (0, FRAC_PI_2, head.x_m / width)
+        } else if near(head.x_m, width - EDGE_START_INSET_M) {
+            (1, PI, head.y_m / height)
+        } else if near(head.y_m, height - EDGE_START_INSET_M) {
+            (2, -FRAC_PI_2, head.x_m / width)
+        } else if near(head.x_m, EDGE_START_INSET_M) {
+            (3, 0.0, head.y_m / height)
+        } else {
+            panic!("seed {seed}: the head at {head:?} is not {EDGE_START_INSET_M} m inside a side");
+        };
+        sides[side] += 1;
+        assert!((0.25..=0.75).contains(&along), "seed {seed}: {along} along its side");
+        let off = (head.heading_rad - inward + PI).rem_euclid(2.0 * PI) - PI;
+        assert!(off.abs() <= EDGE_START_SPREAD_RAD + 1e-12, "seed {seed}: heading {off} rad off the normal");
+    }
+    assert!(sides.iter().all(|&n| n > 5), "every side is drawn: {sides:?}");
+}

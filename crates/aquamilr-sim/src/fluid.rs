@@ -244,4 +244,93 @@ mod tests {
         assert!((immersed_depth_m(0.068, 1.0) - 0.068).abs() < 1e-12);
         assert!(immersed_depth_m(0.068, 0.25) < 0.034);
     }
+
+    fn segment() -> SegmentFluid {
+        SegmentFluid {
+            length_m: 0.11,
+            normal_drag_kg_m2: 20.0,
+            axial_drag_kg_m2: 2.0,
+            lateral_added_mass_kg: 0.2,
+            axial_added_mass_kg: 0.004,
+        }
+    }
+
+    /// Speeds (u, w, omega) of both signs.
+    const MOTIONS: [(f64, f64, f64); 6] = [
+        (0.05, 0.1, 0.8),
+        (0.05, -0.1, 0.8),
+        (0.02, 0.03, -1.5),
+        (-0.04, 0.07, 0.3),
+        (-0.01, -0.2, -0.6),
+        (0.1, 0.0, 0.0),
+    ];
+
+    #[test]
+    fn no_reactive_forces_is_nothing() {
+        for end in [BodyEnd::Head, BodyEnd::Middle, BodyEnd::Tail] {
+            for (u, w, omega) in MOTIONS {
+                let force = segment().reactive(&Reactive::default(), end, u, w, omega);
+                assert_eq!((force.axial_n, force.normal_n, force.torque_nm), (0.0, 0.0, 0.0));
+            }
+        }
+        assert!(!Reactive::default().is_active());
+    }
+
+    #[test]
+    fn the_cross_terms_are_kirchhoffs_and_munks() {
+        let s = segment();
+        let dm = s.lateral_added_mass_kg - s.axial_added_mass_kg;
+        let reactive = Reactive { cross_terms: 1.0, ..Reactive::default() };
+        for (u, w, omega) in MOTIONS {
+            let force = s.reactive(&reactive, BodyEnd::Middle, u, w, omega);
+            assert!((force.axial_n - dm * w * omega).abs() < 1e-15);
+            assert!((force.normal_n - dm * u * omega).abs() < 1e-15);
+            // Munk's moment turns the axis away from the velocity: against the sign of u w.
+            assert!((force.torque_nm + dm * u * w).abs() < 1e-15);
+        }
+    }
+
+    #[test]
+    fn the_trailing_end_sheds_energy_to_the_wake() {
+        // Lighthill's force at the trailing point, F = m' (w^2/2 e_a - u w e_n), does the work
+        // F . v = -m' u w^2 / 2 there: never positive, whatever the motion. It acts at the
+        // trailing point, so its moment about the centre is the normal force times the lever.
+        let s = segment();
+        let per_length = s.lateral_added_mass_kg / s.length_m;
+        let half = s.length_m / 2.0;
+        let reactive = Reactive { tail_flux: 1.0, ..Reactive::default() };
+        for (u, w, omega) in MOTIONS {
+            let tail = s.reactive(&reactive, BodyEnd::Tail, u, w, omega);
+            let head = s.reactive(&reactive, BodyEnd::Head, u, w, omega);
+            let middle = s.reactive(&reactive, BodyEnd::Middle, u, w, omega);
+            assert_eq!((middle.axial_n, middle.normal_n, middle.torque_nm), (0.0, 0.0, 0.0));
+            let (w_tail, w_head) = (w - omega * half, w + omega * half);
+            let tail_power = tail.axial_n * u + tail.normal_n * w_tail;
+            let head_power = head.axial_n * u + head.normal_n * w_head;
+            assert!(tail_power <= 0.0 && head_power <= 0.0, "{u} {w} {omega}: {tail_power} {head_power}");
+            if u > 0.0 {
+                // Forwards: the tail sheds, the head does not.
+                assert!((tail_power + per_length * u * w_tail * w_tail / 2.0).abs() < 1e-15);
+                assert!((tail.torque_nm + half * tail.normal_n).abs() < 1e-15);
+                assert_eq!((head.axial_n, head.normal_n), (0.0, 0.0));
+            } else {
+                // Backing: the head is the trailing end.
+                assert!((head_power - per_length * u * w_head * w_head / 2.0).abs() < 1e-15);
+                assert!((head.torque_nm - half * head.normal_n).abs() < 1e-15);
+                assert_eq!((tail.axial_n, tail.normal_n), (0.0, 0.0));
+            }
+        }
+    }
+
+    #[test]
+    fn the_end_faces_drag_as_the_square_of_the_axial_speed() {
+        let reactive = Reactive { head_drag_kg_m: 0.09, tail_drag_kg_m: 0.03, ..Reactive::default() };
+        for (u, w, omega) in MOTIONS {
+            let head = segment().reactive(&reactive, BodyEnd::Head, u, w, omega);
+            let tail = segment().reactive(&reactive, BodyEnd::Tail, u, w, omega);
+            assert_eq!(head.axial_n, -0.09 * u * u.abs());
+            assert_eq!(tail.axial_n, -0.03 * u * u.abs());
+            assert_eq!((head.normal_n, head.torque_nm, tail.normal_n, tail.torque_nm), (0.0, 0.0, 0.0, 0.0));
+        }
+    }
 }

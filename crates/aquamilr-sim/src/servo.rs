@@ -530,4 +530,67 @@ mod tests {
         // 0.3333 of 885 is 295 PWM units.
         assert!((relaxed.present_pwm - 295.0 / 885.0).abs() < 1e-12);
     }
+
+    /// Seconds a steady load `fraction` of stall takes to gather `limit_s` of heat, closing
+    /// 50 ms windows.
+    fn time_to_gather(servo: &ServoModel, fraction: f64, limit_s: f64) -> Option<f64> {
+        let tension = fraction * servo.stall_tension_n();
+        let window = WindowSums { tension_impulse_n_s: tension * 0.05, drive_s: 0.0, time_s: 0.05 };
+        let mut registers = ServoRegisters::default();
+        for k in 1..=4000 {
+            registers = window.close(servo, &registers);
+            if registers.stall_time_s >= limit_s - 1e-12 {
+                return Some(k as f64 * 0.05);
+            }
+        }
+        None
+    }
+
+    #[test]
+    fn the_thermal_overload_trips_as_its_i2t_law_says() {
+        // H' = (f^2 - f_c^2) / (1 - f_c^2) with f_c = 0.2: 1 s of heat in 1 s at stall, in 8 s
+        // at 0.4 of stall, in 2.88 s at 0.6; never at or below 0.2; cooling below it.
+        let thermal = ServoModel { thermal_continuous_fraction: Some(0.2), ..servo() };
+        for (fraction, expected) in [(1.0, 1.0), (0.4, 8.0), (0.6, 0.96 / 0.32)] {
+            let time = time_to_gather(&thermal, fraction, 1.0).expect("trips");
+            assert!((time - expected).abs() <= 0.05 + 1e-9, "{fraction}: {time} s against {expected}");
+        }
+        assert_eq!(time_to_gather(&thermal, 0.2, 1.0), None);
+        assert_eq!(time_to_gather(&thermal, 0.1, 1.0), None);
+        let hot = ServoRegisters { stall_time_s: 0.5, ..ServoRegisters::default() };
+        let idle = WindowSums { tension_impulse_n_s: 0.0, drive_s: 0.0, time_s: 0.05 };
+        let cooled = idle.close(&thermal, &hot).stall_time_s;
+        assert!((cooled - (0.5 - 0.05 * 0.04 / 0.96)).abs() < 1e-12, "{cooled}");
+        // The default timer: only at stall, reset below it.
+        assert_eq!(time_to_gather(&servo(), 0.6, 1.0), None);
+        assert!((time_to_gather(&servo(), 1.0, 1.0).unwrap() - 1.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn slack_is_taken_off_the_cables_stretch() {
+        // A pulley that has reeled in `x` with `s` of slack pulls as one that has reeled in
+        // `x - s` without: the cable carries load only once the slack is taken up.
+        let (geometry, dt) = (CableGeometry::default(), 0.005);
+        let loose = ServoModel { slack_m: 0.002, ..servo() };
+        let path = geometry.length_m(Side::Left, 0.3);
+        for spooled in [0.0005, 0.0015, 0.0025, 0.004] {
+            let goal = path - spooled - 0.001;
+            let state = |length_m| CableState { length_m, taut: true, tension_n: 0.0, drive: 0.0 };
+            let tight_row = servo().cable_row(
+                &geometry,
+                Side::Left,
+                0.3,
+                goal + 0.002,
+                &state(path - spooled + 0.002),
+                dt,
+            );
+            let loose_row = loose.cable_row(&geometry, Side::Left, 0.3, goal, &state(path - spooled), dt);
+            for (a, b) in [
+                (tight_row.target_rate_rad_s, loose_row.target_rate_rad_s),
+                (tight_row.damping_nms_per_rad, loose_row.damping_nms_per_rad),
+            ] {
+                assert!((a - b).abs() <= 1e-9 * (1.0 + a.abs()), "spooled {spooled}: {a} against {b}");
+            }
+        }
+    }
 }
