@@ -27,7 +27,7 @@ pub struct CalibrateArgs {
     /// Most fitted evaluations (the first is the base scenario's values).
     #[arg(long, default_value_t = 100, value_parser = counts::calibration_budget,
           help = counts::help("Most fitted evaluations (the first is the base scenario's values)",
-                              counts::CALIBRATION_BUDGET, "[default: 100]"))]
+                              counts::CALIBRATION_BUDGET, ""))]
     budget: usize,
     /// Worker threads [default: every core].
     #[arg(long, value_parser = counts::jobs,

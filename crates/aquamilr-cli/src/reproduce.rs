@@ -33,7 +33,7 @@ use crate::sweep::{default_jobs, execute};
 pub struct ReproduceArgs {
     /// Trials per configuration.
     #[arg(long, default_value_t = 30, value_parser = counts::sweep_trials,
-          help = counts::help("Trials per configuration", counts::SWEEP_TRIALS, "[default: 30]"))]
+          help = counts::help("Trials per configuration", counts::SWEEP_TRIALS, ""))]
     trials: usize,
     /// Worker threads [default: every core].
     #[arg(long, value_parser = counts::jobs,

@@ -30,7 +30,7 @@ pub struct SlurmArgs {
     time: String,
     /// CPUs per task (each shard runs as many worker threads).
     #[arg(long, default_value_t = 2, value_parser = counts::jobs,
-          help = counts::help("CPUs per task (each shard runs as many worker threads)", counts::JOBS, "[default: 2]"))]
+          help = counts::help("CPUs per task (each shard runs as many worker threads)", counts::JOBS, ""))]
     cpus_per_task: usize,
     /// Trials per configuration [default: the sweep file's].
     #[arg(long, value_parser = counts::sweep_trials,

@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# Time-step convergence of a mechanism: benches/convergence.sh (the paper's cases on their sweeps'
+# own seeds, 30 trials each, at dt and dt/4) with every key of an overlay set, written to
+# results/mechanisms/convergence/NAME.md. NAME is scenarios/mechanisms/NAME.json, or a path to
+# any overlay (scenarios/calibrated.json for the calibrated model).
+#
+# usage: scripts/mechanisms/convergence.sh NAME... [-- extra arguments for the bench]
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+names=(); extra=()
+while [ $# -gt 0 ]; do
+  if [ "$1" = -- ]; then shift; extra=("$@"); break; fi
+  names+=("$1"); shift
+done
+mkdir -p results/mechanisms/convergence
+for name in "${names[@]}"; do
+  overlay=$name
+  [ -f "$overlay" ] || overlay=scenarios/mechanisms/$name.json
+  [ -f "$overlay" ] || { echo "no overlay $name" >&2; exit 2; }
+  mapfile -t sets < <(python3 - "$overlay" <<'PY'
+import json, sys
+def leaves(value, prefix=''):
+    for key, inner in value.items():
+        if not prefix and key in ('name', 'description'):
+            continue
+        path = f'{prefix}.{key}' if prefix else key
+        if isinstance(inner, dict):
+            yield from leaves(inner, path)
+        else:
+            yield path, inner
+for key, value in leaves(json.load(open(sys.argv[1]))):
+    print('--set')
+    print(f'{key}={json.dumps(value)}')
+PY
+)
+  label=$(basename "$overlay" .json)
+  out=results/mechanisms/convergence/$label.md
+  { echo "# Convergence, $label: $(tr -d '\n ' < "$overlay")"; echo;
+    echo "\`scripts/mechanisms/convergence.sh $name\` ($(date -u +%Y-%m-%d), $(git rev-parse --short HEAD))"; echo;
+    nice -n 10 benches/convergence.sh "${sets[@]}" "${extra[@]}"; } > "$out.partial"
+  mv "$out.partial" "$out"
+  tail -2 "$out"
+done
