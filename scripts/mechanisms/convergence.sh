@@ -2,7 +2,7 @@
 # Time-step convergence of a mechanism: benches/convergence.sh (the paper's cases on their sweeps'
 # own seeds, 30 trials each, at dt and dt/4) with every key of an overlay set, written to
 # results/mechanisms/convergence/NAME.md. NAME is scenarios/mechanisms/NAME.json, or a path to
-# any overlay (scenarios/calibrated.json for the calibrated model).
+# any overlay (scenarios/calibrated.json for the calibrated model), or `default` (no overlay).
 #
 # usage: scripts/mechanisms/convergence.sh NAME... [-- extra arguments for the bench]
 set -euo pipefail
@@ -15,6 +15,7 @@ done
 mkdir -p results/mechanisms/convergence
 for name in "${names[@]}"; do
   overlay=$name
+  if [ "$name" = default ]; then overlay=$(mktemp --suffix=.json); echo '{}' > "$overlay"; fi
   [ -f "$overlay" ] || overlay=scenarios/mechanisms/$name.json
   [ -f "$overlay" ] || { echo "no overlay $name" >&2; exit 2; }
   mapfile -t sets < <(python3 - "$overlay" <<'PY'
@@ -34,6 +35,7 @@ for key, value in leaves(json.load(open(sys.argv[1]))):
 PY
 )
   label=$(basename "$overlay" .json)
+  [ "$name" = default ] && label=default
   out=results/mechanisms/convergence/$label.md
   { echo "# Convergence, $label: $(tr -d '\n ' < "$overlay")"; echo;
     echo "\`scripts/mechanisms/convergence.sh $name\` ($(date -u +%Y-%m-%d), $(git rev-parse --short HEAD))"; echo;
