@@ -9,6 +9,7 @@ mod plot;
 mod progress;
 mod reproduce;
 mod run;
+mod sense;
 mod slurm;
 mod sweep;
 mod validate;
@@ -52,6 +53,8 @@ enum Command {
     Validate(validate::ValidateArgs),
     /// Write the replay pages of a trial folder, a sweep folder (index.html) or a robot log.
     View(view::ViewArgs),
+    /// Map where each joint's G was raised and score the map against the posts (ROC AUC, ...).
+    Sense(sense::SenseArgs),
     /// List every scenario key (default, allowed values, doc); --markdown for docs/scenario-keys.md.
     Keys(keys::KeysArgs),
 }
@@ -122,6 +125,7 @@ fn main() -> ExitCode {
         Command::Hardware(args) => hardware::run(args),
         Command::Validate(args) => validate::run(args),
         Command::View(args) => view::run(args),
+        Command::Sense(args) => sense::run(args),
         Command::Keys(args) => keys::run(args),
     };
     match outcome {
