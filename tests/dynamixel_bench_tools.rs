@@ -16,7 +16,7 @@ use dynamixel_support::{controller, serve, torque_on_ids};
 
 #[test]
 fn scan_lists_answering_servos_sorted_by_id() {
-    let mut bus = VirtualBus::new(&BusConfig { servo_ids: vec![21, 3, 9, 14] }).unwrap();
+    let mut bus = VirtualBus::new(&BusConfig::with_ids(vec![21, 3, 9, 14])).unwrap();
     bus.servo_mut(21).unwrap().table.set_value(address::MODEL_NUMBER, 1060);
     bus.faults_mut(9).unwrap().corrupt_reply_crc = true;
     bus.faults_mut(14).unwrap().missing = true;

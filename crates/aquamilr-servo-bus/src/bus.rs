@@ -5,7 +5,8 @@ use std::collections::VecDeque;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-use crate::axis::AxisModel;
+use crate::axis::{AxisModel, SpeedLimitedAxis};
+use crate::eeprom::EepromSettings;
 use crate::error::BusError;
 use crate::faults::{LineNoise, ServoFaults, Spoil, SpoiledReply};
 use crate::packet::{
@@ -21,18 +22,25 @@ use aquamilr_xl430::address;
 pub struct BusConfig {
     /// One ID per axis, each in 0..=252 and unique. Default: 1..=10.
     pub servo_ids: Vec<u8>,
+    /// What every servo's EEPROM holds at power-up. Default: the factory settings.
+    pub eeprom: EepromSettings,
 }
 
 impl Default for BusConfig {
     fn default() -> Self {
-        BusConfig { servo_ids: (1..=10).collect() }
+        BusConfig::with_ids((1..=10).collect())
     }
 }
 
 impl BusConfig {
-    /// IDs 1..=`count`.
+    /// IDs 1..=`count`, factory settings.
     pub fn with_servo_count(count: u8) -> Self {
-        BusConfig { servo_ids: (1..=count).collect() }
+        BusConfig::with_ids((1..=count).collect())
+    }
+
+    /// These IDs, factory settings.
+    pub fn with_ids(servo_ids: Vec<u8>) -> Self {
+        BusConfig { servo_ids, eeprom: EepromSettings::default() }
     }
 }
 
@@ -113,7 +121,8 @@ impl Default for VirtualBus {
 }
 
 impl VirtualBus {
-    /// A bus with one factory-default servo per configured ID, at time 0.
+    /// A bus with one servo per configured ID, powered up with the configured EEPROM
+    /// settings, at time 0.
     pub fn new(config: &BusConfig) -> Result<Self, BusError> {
         let mut ids = config.servo_ids.clone();
         ids.sort_unstable();
@@ -125,7 +134,12 @@ impl VirtualBus {
         if let Some(&id) = ids.iter().find(|&&id| id > MAX_DEVICE_ID) {
             return Err(BusError::InvalidId(id));
         }
-        let servos = ids.into_iter().map(VirtualServo::new).collect();
+        let servos = ids
+            .into_iter()
+            .map(|id| {
+                Ok(VirtualServo::powered_up(config.eeprom.table(id)?, Box::new(SpeedLimitedAxis::default())))
+            })
+            .collect::<Result<_, BusError>>()?;
         let noise = LineNoise::default();
         Ok(VirtualBus {
             servos,
@@ -321,7 +335,9 @@ impl VirtualBus {
                 }
                 instruction::WRITE if packet.params.len() > 2 => {
                     let at = u16::from_le_bytes([packet.params[0], packet.params[1]]);
-                    let _refusal_has_no_reply = servo.table.write(at, &packet.params[2..]);
+                    let data = &packet.params[2..];
+                    let refusal_has_no_reply = servo.table.write(at, data);
+                    servo.tally.count_write(at, data.len(), refusal_has_no_reply);
                 }
                 instruction::REBOOT => servo.reboot(now_s),
                 _ => {}
@@ -361,7 +377,7 @@ impl VirtualBus {
             for servo in self.present_servos_with_id(id) {
                 servo.touch(now_s);
                 if servo.table.status_return_level() >= 1 {
-                    replies.push(read_reply(servo, id, at, length));
+                    replies.push(answered_read(servo, id, at, length));
                 }
             }
         }
@@ -401,7 +417,8 @@ impl VirtualBus {
         let now_s = self.now_s;
         for servo in self.present_servos_with_id(id) {
             servo.touch(now_s);
-            let _refusal_has_no_reply = servo.table.write(at, data);
+            let refusal_has_no_reply = servo.table.write(at, data);
+            servo.tally.count_write(at, data.len(), refusal_has_no_reply);
         }
     }
 }
@@ -414,7 +431,7 @@ fn unicast(servo: &mut VirtualServo, packet: &InstructionPacket, now_s: f64) -> 
     match packet.instruction {
         instruction::PING => Some(reply(servo, id, servo.error_byte(Ok(())), ping_params(servo))),
         instruction::READ if level >= 1 => Some(match params {
-            [low, high, length_low, length_high] => read_reply(
+            [low, high, length_low, length_high] => answered_read(
                 servo,
                 id,
                 u16::from_le_bytes([*low, *high]),
@@ -425,7 +442,12 @@ fn unicast(servo: &mut VirtualServo, packet: &InstructionPacket, now_s: f64) -> 
         instruction::READ => None,
         instruction::WRITE => {
             let outcome = match params {
-                [low, high, data @ ..] => servo.table.write(u16::from_le_bytes([*low, *high]), data),
+                [low, high, data @ ..] => {
+                    let at = u16::from_le_bytes([*low, *high]);
+                    let outcome = servo.table.write(at, data);
+                    servo.tally.count_write(at, data.len(), outcome);
+                    outcome
+                }
                 _ => Err(StatusError::DataLength),
             };
             (level >= 2).then(|| reply(servo, id, servo.error_byte(outcome), Vec::new()))
@@ -445,6 +467,12 @@ fn unicast(servo: &mut VirtualServo, packet: &InstructionPacket, now_s: f64) -> 
 fn ping_params(servo: &VirtualServo) -> Vec<u8> {
     let model = servo.table.as_bytes();
     vec![model[0], model[1], servo.table.value(address::FIRMWARE_VERSION) as u8]
+}
+
+/// A read reply (counted as answered): the data, or the refusal with no data.
+fn answered_read(servo: &mut VirtualServo, id: u8, at: u16, length: u16) -> Reply {
+    servo.tally.reads_answered += 1;
+    read_reply(servo, id, at, length)
 }
 
 /// A read reply: the data, or the refusal with no data.

@@ -14,6 +14,17 @@ pub enum BusError {
     #[error("servo id {0} appears twice on the bus")]
     DuplicateId(u8),
 
+    /// A stored setting the servo would refuse (a value out of range, a mode it does not have).
+    #[error("{register} = {value} cannot be stored in a 2XL430's EEPROM ({refusal})")]
+    InvalidEeprom {
+        /// The register's e-manual name, e.g. `Operating Mode`.
+        register: &'static str,
+        /// The value asked for.
+        value: i64,
+        /// How the servo refuses it.
+        refusal: crate::StatusError,
+    },
+
     /// A call named an ID that no servo on the bus has.
     #[error("no servo with id {0} on the bus")]
     UnknownServo(u8),

@@ -4,7 +4,9 @@
 //! [`VirtualBus`] holds N servo IDs (default 10, IDs 1..=10, model 1090), each a
 //! [`ControlTable`] with the servo's firmware rules (EEPROM lock, access and range errors, Bus
 //! Watchdog, hardware-error latch, reboot) and a motor behind the [`AxisModel`] trait
-//! ([`SpeedLimitedAxis`] by default). It parses real instruction bytes (stuffing, CRC-16,
+//! ([`SpeedLimitedAxis`] by default). Each powers up with the factory EEPROM or with stored
+//! settings ([`EepromSettings`]: baud code, Operating Mode, limits), and counts what the host
+//! asked of it ([`ServoTally`]: goals written and refused, reads answered). It parses real instruction bytes (stuffing, CRC-16,
 //! resynchronisation on garbage) and answers with real status bytes. The core is pure: time is
 //! injected with [`VirtualBus::advance`], nothing reads a clock or does I/O. Faults
 //! ([`ServoFaults`]: missing servo, corrupt reply CRC, stray bytes before a reply, late reply,
@@ -29,6 +31,7 @@
 mod axis;
 mod bus;
 mod crc;
+mod eeprom;
 mod error;
 mod faults;
 mod packet;
@@ -39,6 +42,7 @@ mod servo;
 mod status_error;
 mod stuffing;
 mod table;
+mod tally;
 mod transport;
 
 /// The control table's addresses and Hardware Error bits, defined in `aquamilr-xl430` (the
@@ -47,6 +51,7 @@ pub use aquamilr_xl430::{address, hardware_error};
 pub use axis::{AxisModel, SpeedLimitedAxis};
 pub use bus::{BusConfig, Reply, SPOILED_LOG_LEN, ServoSnapshot, VirtualBus};
 pub use crc::crc16;
+pub use eeprom::EepromSettings;
 pub use error::BusError;
 pub use faults::{LineNoise, STRAY_BYTES, ServoFaults, Spoil, SpoiledReply};
 pub use packet::{
@@ -60,4 +65,5 @@ pub use servo::VirtualServo;
 pub use status_error::{ALERT_BIT, StatusError};
 pub use stuffing::{stuff, unstuff};
 pub use table::ControlTable;
+pub use tally::ServoTally;
 pub use transport::{ServeClock, lock_bus, serve_stream};

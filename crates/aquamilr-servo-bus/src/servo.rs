@@ -4,6 +4,7 @@ use crate::axis::{AxisModel, SpeedLimitedAxis};
 use crate::faults::ServoFaults;
 use crate::status_error::{ALERT_BIT, StatusError};
 use crate::table::ControlTable;
+use crate::tally::ServoTally;
 use aquamilr_xl430::{WATCHDOG_TRIPPED, WATCHDOG_UNIT_MS, address};
 
 /// Slack on time comparisons so that sums of float steps trip on time (s).
@@ -15,6 +16,8 @@ pub struct VirtualServo {
     pub table: ControlTable,
     /// Injected faults.
     pub faults: ServoFaults,
+    /// What the host asked of it and what it answered.
+    pub tally: ServoTally,
     /// The motor model behind the table.
     axis: Box<dyn AxisModel>,
     /// Bus time of the last instruction addressed to this servo (s), or of the last step with
@@ -41,9 +44,15 @@ impl VirtualServo {
 
     /// A servo with factory defaults, the given ID and a custom motor model.
     pub fn with_axis(id: u8, axis: Box<dyn AxisModel>) -> Self {
+        Self::powered_up(ControlTable::with_id(id), axis)
+    }
+
+    /// A servo that powers up with `table` (its ID and stored settings) and a motor model.
+    pub fn powered_up(table: ControlTable, axis: Box<dyn AxisModel>) -> Self {
         VirtualServo {
-            table: ControlTable::with_id(id),
+            table,
             faults: ServoFaults::default(),
+            tally: ServoTally::default(),
             axis,
             last_contact_s: 0.0,
         }

@@ -38,3 +38,18 @@ impl StatusError {
         }
     }
 }
+
+impl std::fmt::Display for StatusError {
+    /// The e-manual's name of the error, e.g. `Data Limit Error`.
+    fn fmt(&self, formatter: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        formatter.write_str(match self {
+            StatusError::ResultFail => "Result Fail",
+            StatusError::Instruction => "Instruction Error",
+            StatusError::Crc => "CRC Error",
+            StatusError::DataRange => "Data Range Error",
+            StatusError::DataLength => "Data Length Error",
+            StatusError::DataLimit => "Data Limit Error",
+            StatusError::Access => "Access Error",
+        })
+    }
+}

@@ -231,7 +231,7 @@ mod tests {
         assert_eq!(table.value(address::MODEL_NUMBER), 1090);
         assert_eq!(table.read(0, 2).unwrap(), &[0x42, 0x04]);
         assert_eq!(table.id(), 5);
-        assert_eq!(table.value(address::BAUD_RATE), 3);
+        assert_eq!(table.value(address::BAUD_RATE), 1, "57 600 bit/s, the e-manual's initial value");
         assert_eq!(table.operating_mode(), POSITION_MODE);
         assert_eq!(table.value(address::TEMPERATURE_LIMIT), 72);
         assert_eq!(table.value(address::PWM_LIMIT), 885);

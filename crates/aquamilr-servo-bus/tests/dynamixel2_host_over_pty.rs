@@ -261,7 +261,7 @@ fn stop_reports_torque_off_in_the_virtual_servos() {
 
 #[test]
 fn bus_of_other_size_and_ids() {
-    let config = BusConfig { servo_ids: vec![21, 22] };
+    let config = BusConfig::with_ids(vec![21, 22]);
     let (server, port) = PtyServer::spawn(VirtualBus::new(&config).unwrap(), &PtyOptions::default()).unwrap();
     let mut host = dynamixel2::Bus::new(port).unwrap();
     let found: Vec<u8> =

@@ -104,7 +104,7 @@ fn stuffed_write_and_read_round_trip_ff_ff_fd() {
 
 #[test]
 fn broadcast_ping_answers_in_id_order_and_broadcast_write_is_silent() {
-    let config = BusConfig { servo_ids: vec![7, 3, 5] };
+    let config = BusConfig::with_ids(vec![7, 3, 5]);
     let mut bus = VirtualBus::new(&config).unwrap();
     let ids: Vec<u8> = send(&mut bus, BROADCAST_ID, instruction::PING, vec![]).iter().map(|s| s.id).collect();
     assert_eq!(ids, [3, 5, 7]);
@@ -205,7 +205,7 @@ fn reboot_turns_torque_off_and_keeps_position_within_one_turn() {
 
 #[test]
 fn bus_config_rejects_bad_ids() {
-    assert!(VirtualBus::new(&BusConfig { servo_ids: vec![1, 2, 1] }).is_err());
-    assert!(VirtualBus::new(&BusConfig { servo_ids: vec![253] }).is_err());
+    assert!(VirtualBus::new(&BusConfig::with_ids(vec![1, 2, 1])).is_err());
+    assert!(VirtualBus::new(&BusConfig::with_ids(vec![253])).is_err());
     assert_eq!(VirtualBus::new(&BusConfig::with_servo_count(3)).unwrap().servos().len(), 3);
 }

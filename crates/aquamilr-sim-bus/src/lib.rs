@@ -91,7 +91,7 @@ impl SimBridge {
 
     /// A bus of exactly the robot file's ten IDs, each axis installed.
     pub fn virtual_bus(&self) -> Result<VirtualBus, BridgeError> {
-        let mut bus = VirtualBus::new(&BusConfig { servo_ids: self.ids.to_vec() })?;
+        let mut bus = VirtualBus::new(&BusConfig::with_ids(self.ids.to_vec()))?;
         self.install(&mut bus)?;
         Ok(bus)
     }

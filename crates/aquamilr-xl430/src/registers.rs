@@ -170,7 +170,7 @@ pub const REGISTERS: &[Register] = &[
     eeprom_read_only("Model Information", 2, 4, 0),
     eeprom_read_only("Firmware Version", address::FIRMWARE_VERSION, 1, FIRMWARE_VERSION as i64),
     eeprom("ID", address::ID, 1, 1, 0, crate::MAX_ID as i64),
-    eeprom("Baud Rate", address::BAUD_RATE, 1, 3, 0, 7),
+    eeprom("Baud Rate", address::BAUD_RATE, 1, 1, 0, 7),
     eeprom("Return Delay Time", address::RETURN_DELAY_TIME, 1, 250, 0, 254),
     eeprom("Drive Mode", address::DRIVE_MODE, 1, 0, 0, 13),
     eeprom("Operating Mode", address::OPERATING_MODE, 1, 3, 1, 16),
