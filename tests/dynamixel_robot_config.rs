@@ -116,14 +116,11 @@ fn scenarios_robot_json_round_trips() {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios/robot.json");
     let text = std::fs::read_to_string(path).unwrap();
     let config = RobotConfig::from_json(&text).unwrap();
-    assert_eq!(config.ids(), RobotConfig::default().ids());
-    let mut without_explicit_ids = config.clone();
-    for joint in 0..5 {
-        for side in Side::BOTH {
-            without_explicit_ids.servos.joint_mut(joint).get_mut(side).id = None;
-        }
-    }
-    assert_eq!(without_explicit_ids, RobotConfig::default(), "the file spells out the defaults");
+    // The lab's robot (issue 17): joint 1, the head's, on IDs 10 (left) and 9 (right), joint 5,
+    // the tail's, on IDs 2 and 1 (tests/robot_file_is_the_labs_script.rs checks the goals).
+    assert_eq!(config.ids(), [10, 9, 8, 7, 6, 5, 4, 3, 2, 1]);
+    let wired_as_the_lab = RobotConfig { servos: config.servos, ..RobotConfig::default() };
+    assert_eq!(config, wired_as_the_lab, "apart from its wiring, the file spells out the defaults");
     let written = config.to_json();
     assert_eq!(RobotConfig::from_json(&written).unwrap(), config);
     let value = |text: &str| serde_json::from_str::<serde_json::Value>(text).unwrap();

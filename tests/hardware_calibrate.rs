@@ -32,7 +32,8 @@ fn calibration_writes_present_positions_back_as_zero_offsets() {
         aquamilr(&["hardware", "calibrate", "--robot", "robot.json", "--port", &device], dir.path());
     assert_eq!(code, 0, "{stderr}");
     assert!(stderr.contains("Hold the body straight"), "{stderr}");
-    assert!(stdout.contains("servos.joint_1.left.zero_offset_ticks = 1037 (ID 1)"), "{stdout}");
+    // The shipped robot's wiring: joint 1's left cable is ID 10.
+    assert!(stdout.contains("servos.joint_1.left.zero_offset_ticks = 1370 (ID 10)"), "{stdout}");
     assert!(
         server.snapshot().iter().all(|servo| !servo.torque_enabled),
         "torque off for the user to handle the body"
@@ -40,9 +41,8 @@ fn calibration_writes_present_positions_back_as_zero_offsets() {
 
     let written =
         RobotConfig::from_json(&std::fs::read_to_string(dir.path().join("robot.json")).unwrap()).unwrap();
-    let offsets: ZeroOffsets = std::array::from_fn(|joint| aquamilr_control::CablePair {
-        left: 1000 + 37 * (2 * joint as i32 + 1),
-        right: 1000 + 37 * (2 * joint as i32 + 2),
+    let offsets: ZeroOffsets = std::array::from_fn(|joint| {
+        aquamilr_control::CablePair::from_fn(|side| 1000 + 37 * i32::from(original.servo_id(joint, side)))
     });
     assert_eq!(written.zero_offsets(), offsets);
     assert_eq!(written, mirrored.with_zero_offsets(&offsets), "every other key unchanged");

@@ -94,8 +94,9 @@ fn one_turn_position_mode_cannot_hold_the_gait() {
     let goals = one_turn.check(CheckKind::GoalPositions).unwrap();
     assert_eq!(goals.limit, "within 0..=4095 (operating_mode 3)");
     // The shortest goal, 22.98 mm, is 48.76 - 22.98 = 25.78 mm reeled in from the straight
-    // body's 2048 ticks: 25.78 mm / (2 pi 4.76 mm / 4096) = 3531 ticks, so 5579, 1484 past 4095.
-    assert!((goals.value - 1484.0).abs() <= 5.0, "{goals:?}");
+    // body: 25.78 mm / (2 pi 4.76 mm / 4096) = 3531 ticks; ID 1's straight body is at 3800
+    // ticks (the lab's), so 7331, 3236 past 4095.
+    assert!((goals.value - 3236.0).abs() <= 5.0, "{goals:?}");
 }
 
 #[test]

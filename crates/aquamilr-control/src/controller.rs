@@ -8,6 +8,18 @@ use crate::feedback::{FeedbackParams, TorqueFeedback};
 use crate::gait::{JOINT_COUNT, Serpenoid};
 use crate::policy::CompliancePolicy;
 
+/// Where goals are clamped, when not at the joint's mechanical range: the cable lengths at
+/// `±angle_rad` of joint angle, both bounds `extra_slack_m` longer. The lab's script clamps at
+/// ±90 deg less 500 ticks (3.65 mm of cable paid out beyond both ±90 deg lengths).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GoalClamp {
+    /// The joint angle whose cable lengths bound the goals, rad: in (0, pi - 2 atan(Lc/Lj)),
+    /// where the shorter cable still has a length.
+    pub angle_rad: f64,
+    /// Cable added to both bounds, m (>= 0).
+    pub extra_slack_m: f64,
+}
+
 /// Everything that defines a controller.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ControllerConfig {
@@ -23,6 +35,9 @@ pub struct ControllerConfig {
     /// lengths at the ends of this range, as on the robot, so slack is never paid out beyond
     /// what the joint can use.
     pub joint_range_rad: f64,
+    /// Another clamp than the joint range's (e.g. the lab script's); `None`: the cable lengths
+    /// at `±joint_range_rad`.
+    pub goal_clamp: Option<GoalClamp>,
 }
 
 impl Default for ControllerConfig {
@@ -33,6 +48,7 @@ impl Default for ControllerConfig {
             g: [1.0; JOINT_COUNT],
             feedback: None,
             joint_range_rad: 80f64.to_radians(),
+            goal_clamp: None,
         }
     }
 }
@@ -102,10 +118,26 @@ impl Controller {
         if let Some(feedback) = &config.feedback {
             feedback.check()?;
         }
-        let range = config.joint_range_rad;
+        let clamp =
+            config.goal_clamp.unwrap_or(GoalClamp { angle_rad: config.joint_range_rad, extra_slack_m: 0.0 });
+        let shortest_limit = std::f64::consts::PI - limit;
+        check(
+            "goal_clamp_angle_rad",
+            clamp.angle_rad,
+            clamp.angle_rad > 0.0 && clamp.angle_rad < shortest_limit,
+            format!("in (0, {shortest_limit:.4}) rad, where the shorter cable has a length"),
+        )?;
+        check("goal_clamp_extra_slack_m", clamp.extra_slack_m, clamp.extra_slack_m >= 0.0, ">= 0 m")?;
+        let (angle, extra) = (clamp.angle_rad, clamp.extra_slack_m);
         let goal_range_m = CablePair {
-            left: (geometry.length_m(Side::Left, -range), geometry.length_m(Side::Left, range)),
-            right: (geometry.length_m(Side::Right, range), geometry.length_m(Side::Right, -range)),
+            left: (
+                geometry.length_m(Side::Left, -angle) + extra,
+                geometry.length_m(Side::Left, angle) + extra,
+            ),
+            right: (
+                geometry.length_m(Side::Right, angle) + extra,
+                geometry.length_m(Side::Right, -angle) + extra,
+            ),
         };
         let feedback = config.feedback.clone().map(|params| TorqueFeedback::new(params, config.g));
         Ok(Self { config, feedback, goal_range_m })
@@ -134,15 +166,21 @@ impl Controller {
             }
             None => (self.config.g, [false; JOINT_COUNT]),
         };
+        let goals_m = self.goals_m(&alpha_suggested_rad, &g);
+        Tick { t_s, alpha_suggested_rad, g, g_held, goals_m }
+    }
+
+    /// The goals for suggested angles `alpha_rad` and compliances `g` of joints 1..=5: eq. 3
+    /// at the gait's amplitude, then the clamp, m.
+    pub fn goals_m(&self, alpha_rad: &[f64; JOINT_COUNT], g: &[f64; JOINT_COUNT]) -> CableGoals {
         let amplitude = self.config.gait.amplitude_rad;
-        let goals_m = std::array::from_fn(|joint| {
-            let lengths = self.config.policy.cable_lengths_m(amplitude, g[joint], alpha_suggested_rad[joint]);
+        std::array::from_fn(|joint| {
+            let lengths = self.config.policy.cable_lengths_m(amplitude, g[joint], alpha_rad[joint]);
             CablePair::from_fn(|side| {
                 let (shortest, longest) = *self.goal_range_m.get(side);
                 lengths.get(side).clamp(shortest, longest)
             })
-        });
-        Tick { t_s, alpha_suggested_rad, g, g_held, goals_m }
+        })
     }
 }
 
@@ -150,6 +188,8 @@ impl Controller {
 mod tests {
     use super::*;
     use crate::actuator::ServoReading;
+
+    const A55: f64 = 0.959_931_088_596_881_3;
 
     fn idle() -> RobotReading {
         [CablePair::<ServoReading>::default(); JOINT_COUNT]
@@ -198,6 +238,27 @@ mod tests {
         assert!((tick.g[3] - 1.4).abs() < 1e-12);
         assert_eq!(tick.g[0], 1.0);
         assert_eq!(tick.g_held, [false, false, false, true, false], "the raise starts a hold");
+    }
+
+    #[test]
+    fn a_goal_clamp_bounds_the_goals_at_its_angle_plus_its_slack() {
+        // The lab's clamp: +-90 deg, 3.65 mm longer. Hand values with 2 R = 65.6106 mm and
+        // atan(Lc/Lj) = 0.73300: L_right(90 deg) = 65.6106 cos(1.51840) = 3.4365 mm and
+        // L_right(-90 deg) = 65.6106 cos(-0.05240) = 65.5205 mm.
+        let clamp = GoalClamp { angle_rad: 90f64.to_radians(), extra_slack_m: 3.65e-3 };
+        let c = Controller::new(ControllerConfig { goal_clamp: Some(clamp), ..Default::default() }).unwrap();
+        let (shortest, longest) = c.goal_range_m().right;
+        assert!((shortest - (3.4365e-3 + 3.65e-3)).abs() < 1e-7, "{shortest}");
+        assert!((longest - (65.5205e-3 + 3.65e-3)).abs() < 1e-7, "{longest}");
+        assert_eq!(c.goal_range_m().left, c.goal_range_m().right, "the two cables mirror each other");
+        // At G = 1 the right cable's slack branch at alpha = -A asks for more than that: clamped.
+        let goals = c.goals_m(&[-A55; JOINT_COUNT], &[1.0; JOINT_COUNT]);
+        assert_eq!(goals[0].right, longest);
+        // Past the shorter cable's end the clamp refuses, naming itself.
+        let past = GoalClamp { angle_rad: 97f64.to_radians(), ..clamp };
+        let error =
+            Controller::new(ControllerConfig { goal_clamp: Some(past), ..Default::default() }).unwrap_err();
+        assert!(matches!(error, ControlError::OutOfRange { field, .. } if field == "goal_clamp_angle_rad"));
     }
 
     #[test]

@@ -44,7 +44,7 @@ pub use actuator::{CableActuator, CableGoals, RobotReading, ServoReading};
 pub use cable::{CableGeometry, CablePair, Side};
 pub use clock::{Clock, ManualClock, RealTimeClock};
 pub use control_loop::{LoopEnd, LoopReport, Observation, Overrun, Plant, Schedule};
-pub use controller::{Controller, ControllerConfig, Tick};
+pub use controller::{Controller, ControllerConfig, GoalClamp, Tick};
 pub use error::ControlError;
 pub use feedback::{FeedbackParams, TorqueFeedback};
 pub use gait::{JOINT_COUNT, SEGMENT_COUNT, Serpenoid};

@@ -39,6 +39,7 @@
 
 mod axis;
 mod error;
+mod power_up;
 mod pulleys;
 mod robot;
 
@@ -50,6 +51,7 @@ use aquamilr_sim::Model;
 
 pub use axis::SimAxis;
 pub use error::BridgeError;
+pub use power_up::stored_settings;
 pub use pulleys::{cable_servos, present_ticks};
 pub use robot::{AxisCommand, AxisState, SharedRobot, SimSnapshot};
 

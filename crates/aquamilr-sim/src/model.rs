@@ -1,7 +1,8 @@
 //! The immutable model of a scenario: every derived quantity the step needs, computed once.
 
 use aquamilr_control::{
-    CableGeometry, CompliancePolicy, ControlError, ControllerConfig, FeedbackParams, PolicyForm, Serpenoid,
+    CableGeometry, CompliancePolicy, ControlError, ControllerConfig, FeedbackParams, GoalClamp, PolicyForm,
+    Serpenoid,
 };
 
 use crate::error::SimError;
@@ -169,6 +170,10 @@ pub fn controller_config(scenario: &Scenario) -> ControllerConfig {
         g: compliance.g.per_joint(),
         feedback,
         joint_range_rad: scenario.body.joint_range_deg.to_radians(),
+        goal_clamp: scenario.control.goal_clamp.as_ref().map(|clamp| GoalClamp {
+            angle_rad: clamp.angle_deg.to_radians(),
+            extra_slack_m: clamp.extra_slack_mm * 1e-3,
+        }),
     }
 }
 
@@ -195,6 +200,8 @@ pub fn controller_error(error: ControlError) -> SimError {
         "spatial_freq" => ("gait.spatial_freq", value),
         "temporal_freq_hz" => ("gait.temporal_freq_hz", value),
         "joint_range_rad" => ("body.joint_range_deg", value.to_degrees()),
+        "goal_clamp_angle_rad" => ("control.goal_clamp.angle_deg", value.to_degrees()),
+        "goal_clamp_extra_slack_m" => ("control.goal_clamp.extra_slack_mm", value * 1e3),
         "slack_m_per_rad" => ("compliance.slack_mm_per_deg", value * std::f64::consts::PI / 180.0 * 1e3),
         "lc_m" => ("cable.lc_mm", value * 1e3),
         "lj_m" => ("cable.lj_mm", value * 1e3),

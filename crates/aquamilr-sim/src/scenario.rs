@@ -174,11 +174,33 @@ impl Default for Compliance {
 pub struct Control {
     /// Control rate, Hz (lab code: 20).
     pub rate_hz: f64,
+    /// Where goals are clamped, if not at the cable lengths of `body.joint_range_deg` (absent:
+    /// there). `{}` is the lab script's clamp.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub goal_clamp: Option<GoalClampSettings>,
 }
 
 impl Default for Control {
     fn default() -> Self {
-        Self { rate_hz: 20.0 }
+        Self { rate_hz: 20.0, goal_clamp: None }
+    }
+}
+
+/// `control.goal_clamp.*`: goals clamped to the cable lengths at `±angle_deg` of joint angle,
+/// both bounds `extra_slack_mm` longer.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct GoalClampSettings {
+    /// The joint angle whose cable lengths bound the goals, deg (lab code: 90).
+    pub angle_deg: f64,
+    /// Cable paid out beyond both bounds, mm (lab code: 500 ticks of 2 pi 4.76 mm / 4096 =
+    /// 3.651 mm).
+    pub extra_slack_mm: f64,
+}
+
+impl Default for GoalClampSettings {
+    fn default() -> Self {
+        Self { angle_deg: 90.0, extra_slack_mm: 3.651 }
     }
 }
 
@@ -663,6 +685,21 @@ impl Scenario {
         ] {
             within(key, value, span)?;
         }
+        if let Some(clamp) = &self.control.goal_clamp {
+            let shortest_deg = 180.0 - limit_deg;
+            let allowed = format!("(0, {shortest_deg:.2}) deg, where the shorter cable still has a length");
+            check(
+                "control.goal_clamp.angle_deg",
+                clamp.angle_deg,
+                |v| v > 0.0 && v < shortest_deg,
+                &allowed,
+            )?;
+            within(
+                "control.goal_clamp.extra_slack_mm",
+                clamp.extra_slack_mm,
+                Span::closed(0.0, 100.0, "mm"),
+            )?;
+        }
         let steps = 1.0 / (self.control.rate_hz * self.sim.dt_s);
         if steps < 0.999_999 || (steps - steps.round()).abs() > 1e-6 {
             return Err(SimError::scenario(
@@ -883,6 +920,16 @@ mod tests {
             (json!({"body": {"joint_range_deg": 85}}), "body.joint_range_deg", "monotonic"),
             (json!({"gait": {"temporal_freq_hz": 0}}), "gait.temporal_freq_hz", "(0, 5] Hz"),
             (json!({"compliance": {"g": [1, 1, -1, 1, 1]}}), "compliance.g[2]", "[0, 10]"),
+            (
+                json!({"control": {"goal_clamp": {"angle_deg": 97}}}),
+                "control.goal_clamp.angle_deg",
+                "(0, 96.00)",
+            ),
+            (
+                json!({"control": {"goal_clamp": {"extra_slack_mm": -1}}}),
+                "control.goal_clamp.extra_slack_mm",
+                "[0, 100] mm",
+            ),
             // The controller's own rule, under the scenario's key.
             (json!({"compliance": {"thresholds": [0.5, 0.3]}}), "compliance.thresholds[1]", "ascending"),
             (json!({"compliance": {"thresholds": []}}), "compliance.thresholds", "1 to 10 thresholds"),
