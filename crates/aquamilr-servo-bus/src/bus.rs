@@ -97,6 +97,7 @@ pub struct VirtualBus {
     noise: LineNoise,
     noise_draws: ChaCha8Rng,
     spoiled: VecDeque<SpoiledReply>,
+    superseded_replies: u64,
 }
 
 /// How many spoiled replies [`VirtualBus::spoiled_replies`] keeps (the latest).
@@ -148,6 +149,7 @@ impl VirtualBus {
             noise,
             noise_draws: ChaCha8Rng::seed_from_u64(noise.seed),
             spoiled: VecDeque::new(),
+            superseded_replies: 0,
         })
     }
 
@@ -196,6 +198,33 @@ impl VirtualBus {
             }
         }
         replies
+    }
+
+    /// Feeds bytes received from the host, as [`VirtualBus::receive`], but returns only the
+    /// replies a host still waits for: those of the last instruction in `bytes`. A real servo
+    /// answers within its return delay, before the host can send anything else; so when one
+    /// turn of a server finds two instructions, it was late, the host gave up on the first
+    /// (a timeout) and sent the second, and a reply to the first would now be read as the
+    /// second's (for a sync read, by the host's next read of the same IDs: out of step for
+    /// good). Every instruction is executed; the dropped replies are counted in
+    /// [`VirtualBus::superseded_replies`].
+    pub fn receive_latest(&mut self, bytes: &[u8]) -> Vec<Reply> {
+        self.parser.push(bytes);
+        let mut replies = Vec::new();
+        while let Some(frame) = self.parser.next_frame() {
+            self.superseded_replies += replies.len() as u64;
+            replies = match frame {
+                Frame::Instruction(packet) => self.execute(&packet),
+                Frame::CorruptInstruction { id } => self.reject_corrupt(id),
+            };
+        }
+        replies
+    }
+
+    /// Replies [`VirtualBus::receive_latest`] dropped because the host had sent another
+    /// instruction before they went out.
+    pub fn superseded_replies(&self) -> u64 {
+        self.superseded_replies
     }
 
     /// Bytes dropped by the stream parser as garbage so far.

@@ -36,6 +36,7 @@ mod error;
 mod faults;
 mod packet;
 mod parser;
+mod priority;
 #[cfg(unix)]
 mod pty;
 mod servo;
@@ -59,6 +60,7 @@ pub use packet::{
     encode_instruction, encode_status, instruction,
 };
 pub use parser::{Frame, InstructionParser, MAX_PACKET_LENGTH};
+pub use priority::{FIRST_NICE, ThreadPreference, run_this_thread_first, set_this_thread_nice};
 #[cfg(unix)]
 pub use pty::{PtyOptions, PtyServer};
 pub use servo::VirtualServo;

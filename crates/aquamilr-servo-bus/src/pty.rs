@@ -11,6 +11,7 @@ use serial2::SerialPort;
 
 use crate::bus::{ServoSnapshot, VirtualBus};
 use crate::error::BusError;
+use crate::priority::{ThreadPreference, run_this_thread_first};
 use crate::transport::{ServeClock, lock_bus, serve_stream};
 
 /// How to serve a bus on a pseudo-terminal.
@@ -22,12 +23,20 @@ pub struct PtyOptions {
     pub clock: ServeClock,
     /// How long one server read waits before checking `stop` and the clock (s).
     pub poll_interval_s: f64,
+    /// Serve from a thread the operating system runs first ([`run_this_thread_first`]), so
+    /// that replies go out at once on a busy host; `false` keeps the spawner's priority.
+    pub run_first: bool,
 }
 
 impl Default for PtyOptions {
-    /// 1 Mbps (the lab's rate), manual clock, 2 ms poll.
+    /// 1 Mbps (the lab's rate), manual clock, 2 ms poll, the spawner's priority.
     fn default() -> Self {
-        PtyOptions { baud_rate: 1_000_000, clock: ServeClock::Manual, poll_interval_s: 0.002 }
+        PtyOptions {
+            baud_rate: 1_000_000,
+            clock: ServeClock::Manual,
+            poll_interval_s: 0.002,
+            run_first: false,
+        }
     }
 }
 
@@ -42,6 +51,8 @@ pub struct PtyServer {
     stop: Arc<AtomicBool>,
     thread: Option<JoinHandle<Result<(), BusError>>>,
     device_path: Option<PathBuf>,
+    /// How the serving thread was run first, or why it could not be, if asked.
+    preference: Option<Result<ThreadPreference, String>>,
 }
 
 impl std::fmt::Debug for PtyServer {
@@ -65,11 +76,20 @@ impl PtyServer {
         let bus = Arc::new(Mutex::new(bus));
         let stop = Arc::new(AtomicBool::new(false));
         let (thread_bus, thread_stop, clock) = (Arc::clone(&bus), Arc::clone(&stop), options.clock);
+        let (run_first, (told, hear)) = (options.run_first, std::sync::mpsc::channel());
         let thread = std::thread::Builder::new().name("aquamilr-servo-bus".into()).spawn(move || {
             let _slave = keep_slave_open;
+            let _spawner_waits = told.send(run_first.then(run_this_thread_first));
             serve_stream(&mut device_end, &thread_bus, &thread_stop, clock)
         })?;
-        Ok((PtyServer { bus, stop, thread: Some(thread), device_path }, host_end))
+        let preference = hear.recv().unwrap_or(None);
+        Ok((PtyServer { bus, stop, thread: Some(thread), device_path, preference }, host_end))
+    }
+
+    /// How the serving thread is run first ([`PtyOptions::run_first`]), or why it could not
+    /// be; `None` if not asked.
+    pub fn preference(&self) -> Option<&Result<ThreadPreference, String>> {
+        self.preference.as_ref()
     }
 
     /// Path of the host's end (`/dev/pts/N`), where the platform exposes it.

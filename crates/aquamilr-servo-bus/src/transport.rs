@@ -28,7 +28,8 @@ pub fn lock_bus(bus: &Mutex<VirtualBus>) -> MutexGuard<'_, VirtualBus> {
 ///
 /// Each turn reads what is available, feeds it to the bus and writes the replies in order,
 /// sleeping first for each reply's [`crate::Reply::delay_s`] (the bus lock is not held while
-/// sleeping or writing). `stop` is checked between reads, so the stream should have a read timeout
+/// sleeping or writing). Of several instructions read in one turn only the last is answered
+/// ([`VirtualBus::receive_latest`]): the server was late, and the host has moved on. `stop` is checked between reads, so the stream should have a read timeout
 /// (reads failing with `TimedOut` or `WouldBlock` count as idle turns). Returns `Ok` when stopped
 /// or at end of stream.
 pub fn serve_stream<S: Read + Write>(
@@ -57,7 +58,7 @@ pub fn serve_stream<S: Read + Write>(
                 bus.advance((now - last_turn).as_secs_f64());
                 last_turn = now;
             }
-            if received > 0 { bus.receive(&buffer[..received]) } else { Vec::new() }
+            if received > 0 { bus.receive_latest(&buffer[..received]) } else { Vec::new() }
         };
         for reply in &replies {
             if reply.delay_s > 0.0 {

@@ -1,53 +1,67 @@
 //! One virtual axis of the simulated robot: its control table on one side, its cable in the
-//! shared world on the other.
+//! simulated world on the other, reached through a [`RobotLink`].
 
 use std::sync::{Arc, Mutex, PoisonError};
 
+use aquamilr_control::dynamixel::CableServo;
 use aquamilr_servo_bus::{AxisModel, ControlTable};
 use aquamilr_xl430::{LOAD_FULL_SCALE, TICKS_PER_TURN, VELOCITY_UNIT_RPM, address, hardware_error};
 
 use crate::pulleys::present_ticks;
-use crate::robot::{AxisCommand, SharedRobot};
+use crate::robot::{AxisCommand, AxisState, SharedRobot};
 
 /// |Present Velocity| above which Moving (122) reads 1, units of 0.229 rpm (the e-manual's
 /// default Moving Threshold, 10).
 const MOVING_THRESHOLD: i64 = 10;
 
+/// How an axis reaches the simulated robot: it posts its command, with the bus time since its
+/// last post, and gets its cable back.
+pub trait RobotLink: Send {
+    /// Posts axis `slot`'s command after `dt_s` of bus time; returns its cable now.
+    fn post(&mut self, slot: usize, command: AxisCommand, dt_s: f64) -> AxisState;
+}
+
+/// The manually stepped robot: the physics steps inside the post of the last axis to reach a
+/// time (see the crate docs).
+impl RobotLink for Arc<Mutex<SharedRobot>> {
+    fn post(&mut self, slot: usize, command: AxisCommand, dt_s: f64) -> AxisState {
+        self.lock().unwrap_or_else(PoisonError::into_inner).advance_axis(slot, command, dt_s)
+    }
+}
+
 /// The [`AxisModel`] of bus slot `slot` (joint `slot / 2 + 1`, left if even).
 ///
-/// Each advance: Torque Enable and Goal Position go to the shared robot, which steps the
-/// physics once every axis has reached the time; then Present Position (the pulley), Present
-/// Velocity (its change over the step), Present Load and Present PWM (the simulated load signal,
-/// signed like the shaft: positive when it reels in and `direction` is +1; 0 with torque off)
-/// and Moving are written back. An overload trip of the simulated servo latches the Overload bit of Hardware
-/// Error Status, which switches torque off as on the servo.
-pub struct SimAxis {
-    shared: Arc<Mutex<SharedRobot>>,
+/// Each advance: Torque Enable and Goal Position go to the robot; then Present Position (the
+/// pulley), Present Velocity (its change over the step), Present Load and Present PWM (the
+/// simulated load signal, signed like the shaft: positive when it reels in and `direction` is
+/// +1; 0 with torque off) and Moving are written back. An overload trip of the simulated servo
+/// latches the Overload bit of Hardware Error Status, which switches torque off as on the servo.
+pub struct SimAxis<L> {
+    link: L,
     slot: usize,
+    /// Its ticks <-> cable mapping.
+    servo: CableServo,
     /// Present Position at the last advance, ticks.
     last_ticks: Option<i32>,
     /// Present Velocity written last, units of 0.229 rpm.
     velocity_units: i64,
 }
 
-impl SimAxis {
-    /// The axis of bus slot `slot` of `shared`.
-    pub fn new(shared: Arc<Mutex<SharedRobot>>, slot: usize) -> Self {
-        Self { shared, slot, last_ticks: None, velocity_units: 0 }
+impl<L: RobotLink> SimAxis<L> {
+    /// The axis of bus slot `slot`, mapped by `servo`, reaching the robot through `link`.
+    pub fn new(link: L, slot: usize, servo: CableServo) -> Self {
+        Self { link, slot, servo, last_ticks: None, velocity_units: 0 }
     }
 }
 
-impl AxisModel for SimAxis {
+impl<L: RobotLink> AxisModel for SimAxis<L> {
     fn advance(&mut self, table: &mut ControlTable, dt_s: f64) {
         let command = AxisCommand {
             torque_enabled: table.torque_enabled() && table.hardware_error_status() == 0,
             goal_ticks: table.value(address::GOAL_POSITION) as i32,
         };
-        let (state, servo) = {
-            let mut shared = self.shared.lock().unwrap_or_else(PoisonError::into_inner);
-            let state = shared.advance_axis(self.slot, command, dt_s);
-            (state, shared.servos()[self.slot])
-        };
+        let state = self.link.post(self.slot, command, dt_s);
+        let servo = self.servo;
         let ticks = present_ticks(&servo, state.length_m);
         if let Some(last) = self.last_ticks
             && dt_s > 0.0

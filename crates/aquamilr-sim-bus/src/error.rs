@@ -9,6 +9,9 @@ pub enum BridgeError {
     /// The robot file is invalid, or disagrees with the scenario.
     #[error(transparent)]
     Robot(#[from] aquamilr_control::dynamixel::RobotConfigError),
+    /// The real-time physics thread panicked.
+    #[error("the physics thread panicked")]
+    PhysicsPanicked,
     /// The virtual bus refused a servo (e.g. an ID the bus does not have).
     #[error(transparent)]
     Bus(#[from] aquamilr_servo_bus::BusError),

@@ -39,8 +39,10 @@
 
 mod axis;
 mod error;
+mod live;
 mod power_up;
 mod pulleys;
+mod rehearsal;
 mod robot;
 
 use std::sync::{Arc, Mutex, PoisonError};
@@ -49,11 +51,13 @@ use aquamilr_control::dynamixel::{CableServo, RobotConfig, SERVO_COUNT};
 use aquamilr_servo_bus::{BusConfig, VirtualBus};
 use aquamilr_sim::Model;
 
-pub use axis::SimAxis;
+pub use axis::{RobotLink, SimAxis};
 pub use error::BridgeError;
+pub use live::{LiveLink, LiveRobot};
 pub use power_up::stored_settings;
 pub use pulleys::{cable_servos, present_ticks};
-pub use robot::{AxisCommand, AxisState, SharedRobot, SimSnapshot};
+pub use rehearsal::{HostStalls, Progress, Rehearsal, RehearsalRecord, TrialEnd};
+pub use robot::{AxisCommand, AxisState, Drives, SharedRobot, SimSnapshot, start_world_with};
 
 /// One simulated robot and the ten virtual axes that are its servos.
 #[derive(Clone, Debug)]
@@ -86,7 +90,8 @@ impl SimBridge {
     /// Puts the ten axes behind the robot file's IDs of `bus`.
     pub fn install(&self, bus: &mut VirtualBus) -> Result<(), BridgeError> {
         for (slot, &id) in self.ids.iter().enumerate() {
-            bus.set_axis_model(id, Box::new(SimAxis::new(Arc::clone(&self.shared), slot)))?;
+            let axis = SimAxis::new(Arc::clone(&self.shared), slot, self.servos[slot]);
+            bus.set_axis_model(id, Box::new(axis))?;
         }
         Ok(())
     }

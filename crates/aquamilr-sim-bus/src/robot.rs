@@ -55,16 +55,13 @@ pub struct SimSnapshot {
     pub torque_enabled: [CablePair<bool>; JOINT_COUNT],
 }
 
-/// The simulated robot behind the ten axes.
-pub struct SharedRobot {
-    model: Model,
-    world: World,
+/// The ten simulated servo drives, bus order: the cable goal each drives to, whether it drives,
+/// and the overload trips already reported. Shared by the manually stepped [`SharedRobot`] and
+/// the real-time [`LiveRobot`](crate::LiveRobot).
+#[derive(Clone, Debug)]
+pub struct Drives {
     /// Bus order.
     servos: [CableServo; SERVO_COUNT],
-    /// Bus time each axis has been advanced to, s.
-    axis_time_s: [f64; SERVO_COUNT],
-    /// Physics steps taken.
-    steps: u64,
     /// Goal of each cable in the world, bus order, m.
     goal_m: [f64; SERVO_COUNT],
     /// Whether each axis drives (torque on, no hardware error), bus order.
@@ -73,13 +70,98 @@ pub struct SharedRobot {
     overload_reported: [bool; SERVO_COUNT],
 }
 
+impl Drives {
+    /// Servos `servos` (bus order), every one off, holding its cable in `world` where it is.
+    pub fn new(servos: [CableServo; SERVO_COUNT], world: &World) -> Self {
+        Self {
+            servos,
+            goal_m: std::array::from_fn(|slot| length_m(world, slot)),
+            torque_enabled: [false; SERVO_COUNT],
+            overload_reported: [false; SERVO_COUNT],
+        }
+    }
+
+    /// The tick mapping of every axis, bus order.
+    pub fn servos(&self) -> &[CableServo; SERVO_COUNT] {
+        &self.servos
+    }
+
+    /// Axis `slot`'s command. A servo that drives takes Goal Position as its cable's goal; one
+    /// that does not holds its pulley where it was when it stopped driving (the 258:1 gearbox
+    /// is not back-driven below stall in the model).
+    pub fn post(&mut self, slot: usize, command: AxisCommand, world: &World) {
+        if command.torque_enabled {
+            self.goal_m[slot] = self.servos[slot].length_m(command.goal_ticks);
+        } else if self.torque_enabled[slot] {
+            self.goal_m[slot] = length_m(world, slot);
+        }
+        self.torque_enabled[slot] = command.torque_enabled;
+    }
+
+    /// Every cable's goal, m.
+    pub fn goals_m(&self) -> CableGoals {
+        from_slots(&self.goal_m)
+    }
+
+    /// Whether any servo drives.
+    pub fn any_driving(&self) -> bool {
+        self.torque_enabled.iter().any(|&on| on)
+    }
+
+    /// What axis `slot` reads in `world` now; an overload trip is reported once per stall.
+    pub fn state(&mut self, slot: usize, model: &Model, world: &World) -> AxisState {
+        let (joint, side) = joint_side(slot);
+        let reading = servo_reading(model, world, joint, side);
+        let stalled = world.registers()[joint].get(side).stall_time_s >= model.servo.overload_time_s;
+        let overloaded = stalled && !self.overload_reported[slot];
+        self.overload_reported[slot] = stalled;
+        AxisState { length_m: reading.cable_length_m, load_fraction: reading.load_fraction, overloaded }
+    }
+
+    /// The robot now, at `time_s`.
+    pub fn snapshot(&self, model: &Model, world: &World, time_s: f64) -> SimSnapshot {
+        let (cables, registers) = (world.cables(), world.registers());
+        SimSnapshot {
+            time_s,
+            head: world.segment_poses()[0],
+            alpha_rad: world.joint_state().angle_rad,
+            goal_m: from_slots(&self.goal_m),
+            cable_m: std::array::from_fn(|joint| cables[joint].map(|cable| cable.length_m)),
+            shaft_torque_nm: std::array::from_fn(|joint| {
+                registers[joint].map(|r| r.shaft_torque_nm(&model.servo))
+            }),
+            load: std::array::from_fn(|joint| {
+                CablePair::from_fn(|side| servo_reading(model, world, joint, side).load_fraction)
+            }),
+            torque_enabled: from_slots(&self.torque_enabled),
+        }
+    }
+}
+
+/// The cable of bus slot `slot` in `world`, m.
+fn length_m(world: &World, slot: usize) -> f64 {
+    let (joint, side) = joint_side(slot);
+    world.cables()[joint].get(side).length_m
+}
+
+/// The simulated robot behind the ten axes, stepped by the bus's own time (manual serving).
+pub struct SharedRobot {
+    model: Model,
+    world: World,
+    drives: Drives,
+    /// Bus time each axis has been advanced to, s.
+    axis_time_s: [f64; SERVO_COUNT],
+    /// Physics steps taken.
+    steps: u64,
+}
+
 impl std::fmt::Debug for SharedRobot {
     fn fmt(&self, formatter: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         formatter
             .debug_struct("SharedRobot")
             .field("time_s", &self.world.time_s())
             .field("steps", &self.steps)
-            .field("torque_enabled", &self.torque_enabled)
+            .field("drives", &self.drives)
             .finish_non_exhaustive()
     }
 }
@@ -89,85 +171,43 @@ impl SharedRobot {
     /// controller's first goals (as [`aquamilr_sim::run_trial`] starts), every servo off and
     /// holding its pulley.
     pub fn new(model: Model, robot: &RobotConfig, seed: u64) -> Result<Self, BridgeError> {
-        robot.validate()?;
-        let scenario = &model.scenario;
-        robot.check_scenario(scenario.servo.pulley_radius_mm, scenario.control.rate_hz)?;
-        let world = start_world(&model, seed)?;
-        let servos = cable_servos(robot, &model.geometry);
-        let mut shared = Self {
-            model,
-            world,
-            servos,
-            axis_time_s: [0.0; SERVO_COUNT],
-            steps: 0,
-            goal_m: [0.0; SERVO_COUNT],
-            torque_enabled: [false; SERVO_COUNT],
-            overload_reported: [false; SERVO_COUNT],
-        };
-        shared.goal_m = std::array::from_fn(|slot| shared.length_m(slot));
-        Ok(shared)
+        let world = start_world_with(&model, robot, seed)?;
+        let drives = Drives::new(cable_servos(robot, &model.geometry), &world);
+        Ok(Self { model, world, drives, axis_time_s: [0.0; SERVO_COUNT], steps: 0 })
     }
 
     /// The tick mapping of every axis, bus order.
     pub fn servos(&self) -> &[CableServo; SERVO_COUNT] {
-        &self.servos
-    }
-
-    fn length_m(&self, slot: usize) -> f64 {
-        let (joint, side) = joint_side(slot);
-        self.world.cables()[joint].get(side).length_m
+        self.drives.servos()
     }
 
     /// Axis `slot` reports `command` and `dt_s` of bus time; the physics advances to the time
     /// every axis has reached, in whole steps; returns the axis' cable now.
-    ///
-    /// A servo that drives takes Goal Position as its cable's goal; one that does not holds its
-    /// pulley where it was when it stopped driving (the 258:1 gearbox is not back-driven below
-    /// stall in the model).
     pub fn advance_axis(&mut self, slot: usize, command: AxisCommand, dt_s: f64) -> AxisState {
-        if command.torque_enabled {
-            self.goal_m[slot] = self.servos[slot].length_m(command.goal_ticks);
-        } else if self.torque_enabled[slot] {
-            self.goal_m[slot] = self.length_m(slot);
-        }
-        self.torque_enabled[slot] = command.torque_enabled;
+        self.drives.post(slot, command, &self.world);
         self.axis_time_s[slot] += dt_s.max(0.0);
 
         let reached_s = self.axis_time_s.iter().copied().fold(f64::INFINITY, f64::min);
         let due = (reached_s / self.model.dt_s() + STEP_EPSILON).floor() as u64;
         while self.steps < due {
-            let goals: CableGoals = from_slots(&self.goal_m);
-            self.world.set_goals(&goals);
+            self.world.set_goals(&self.drives.goals_m());
             self.world.step(&self.model);
             self.steps += 1;
         }
-
-        let (joint, side) = joint_side(slot);
-        let reading = servo_reading(&self.model, &self.world, joint, side);
-        let stalled =
-            self.world.registers()[joint].get(side).stall_time_s >= self.model.servo.overload_time_s;
-        let overloaded = stalled && !self.overload_reported[slot];
-        self.overload_reported[slot] = stalled;
-        AxisState { length_m: reading.cable_length_m, load_fraction: reading.load_fraction, overloaded }
+        self.drives.state(slot, &self.model, &self.world)
     }
 
     /// The robot now.
     pub fn snapshot(&self) -> SimSnapshot {
-        let (cables, registers) = (self.world.cables(), self.world.registers());
-        let model = &self.model;
-        SimSnapshot {
-            time_s: self.world.time_s(),
-            head: self.world.segment_poses()[0],
-            alpha_rad: self.world.joint_state().angle_rad,
-            goal_m: from_slots(&self.goal_m),
-            cable_m: std::array::from_fn(|joint| cables[joint].map(|cable| cable.length_m)),
-            shaft_torque_nm: std::array::from_fn(|joint| {
-                registers[joint].map(|r| r.shaft_torque_nm(&self.model.servo))
-            }),
-            load: std::array::from_fn(|joint| {
-                CablePair::from_fn(|side| servo_reading(model, &self.world, joint, side).load_fraction)
-            }),
-            torque_enabled: from_slots(&self.torque_enabled),
-        }
+        self.drives.snapshot(&self.model, &self.world, self.world.time_s())
     }
+}
+
+/// The robot file checked against `model`'s scenario, and the world at the start pose of
+/// trial seed `seed`.
+pub fn start_world_with(model: &Model, robot: &RobotConfig, seed: u64) -> Result<World, BridgeError> {
+    robot.validate()?;
+    let scenario = &model.scenario;
+    robot.check_scenario(scenario.servo.pulley_radius_mm, scenario.control.rate_hz)?;
+    Ok(start_world(model, seed)?)
 }

@@ -47,5 +47,5 @@ pub use hull::{SegmentHull, segment_hull};
 pub use model::Model;
 pub use record::{BodyRecord, Discard, Outcome, Sink, TickRecord, TrialResult};
 pub use scenario::Scenario;
-pub use trial::{SimRobot, Start, controller, place, run_trial, servo_reading, start_world};
+pub use trial::{Judge, SimRobot, Start, controller, place, run_trial, servo_reading, start_world};
 pub use world::World;

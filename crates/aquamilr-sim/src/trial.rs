@@ -181,8 +181,9 @@ impl Plant for SimRobot<'_> {
 }
 
 /// The trial's outcome, judged tick by tick in front of the caller's sink: the sink sees every
-/// tick, the judge ends the run on the first tick that decides it.
-struct Judge<'m, S> {
+/// tick, the judge ends the run on the first tick that decides it. [`run_trial`] judges with
+/// it, and so does a rehearsal on the simulated bus (`aquamilr-sim-bus`).
+pub struct Judge<'m, S> {
     model: &'m Model,
     sink: S,
     /// Head poses of the ticks before the current one.
@@ -191,7 +192,44 @@ struct Judge<'m, S> {
     decided: Option<(Outcome, f64, Pose2)>,
 }
 
-impl<S: Sink> Judge<'_, S> {
+impl<'m, S: Sink> Judge<'m, S> {
+    /// A judge of `model`'s trial rules in front of `sink`, before the first tick.
+    pub fn new(model: &'m Model, sink: S) -> Self {
+        Self { model, sink, heads: Vec::new(), decided: None }
+    }
+
+    /// The deciding tick's outcome, time (s) and head pose; `None` while undecided.
+    pub fn decided(&self) -> Option<(Outcome, f64, Pose2)> {
+        self.decided
+    }
+
+    /// The head poses of every undecided tick judged, in order.
+    pub fn heads(&self) -> &[Pose2] {
+        &self.heads
+    }
+
+    /// The sink.
+    pub fn sink(&self) -> &S {
+        &self.sink
+    }
+
+    /// The decided trial of seed `seed` after `steps` physics steps; `None` while undecided.
+    pub fn result(&self, seed: u64, steps: u64) -> Option<TrialResult> {
+        let (outcome, duration_s, end) = self.decided?;
+        let start = self.heads.first().copied().unwrap_or(end);
+        let distance_m = start.distance_m(&end);
+        Some(TrialResult {
+            seed,
+            outcome,
+            start,
+            end,
+            distance_m,
+            duration_s,
+            mean_speed_m_s: if duration_s > 0.0 { distance_m / duration_s } else { 0.0 },
+            steps,
+        })
+    }
+
     fn outcome(&self, tick: &TickRecord) -> Option<Outcome> {
         let (model, body) = (self.model, tick.body());
         let k = self.heads.len();
@@ -235,7 +273,7 @@ where
 {
     let mut controller = controller(model)?;
     let mut robot = SimRobot::from_world(model, start_world(model, seed)?);
-    let mut judge = Judge { model, sink, heads: Vec::new(), decided: None };
+    let mut judge = Judge::new(model, sink);
     let schedule = Schedule { rate_hz: model.scenario.control.rate_hz, duration_s: f64::INFINITY };
     let report = control_loop::run(&mut controller, &mut robot, schedule, &mut judge);
     let t_s = schedule.time_s(report.ticks_run);
@@ -244,19 +282,5 @@ where
         LoopEnd::Faulted { cause, .. } => match cause {},
         LoopEnd::Completed | LoopEnd::Stopped { .. } => {}
     }
-    let Some((outcome, duration_s, end)) = judge.decided else {
-        return Err(SimError::Stopped { t_s });
-    };
-    let start = judge.heads.first().copied().unwrap_or(end);
-    let distance_m = start.distance_m(&end);
-    Ok(TrialResult {
-        seed,
-        outcome,
-        start,
-        end,
-        distance_m,
-        duration_s,
-        mean_speed_m_s: if duration_s > 0.0 { distance_m / duration_s } else { 0.0 },
-        steps: robot.steps,
-    })
+    judge.result(seed, robot.steps).ok_or(SimError::Stopped { t_s })
 }

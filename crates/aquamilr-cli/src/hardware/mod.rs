@@ -3,6 +3,7 @@
 //! owns the bus, the safety checks and the shutdown.
 
 mod calibrate;
+mod rehearsal_files;
 mod robot_file;
 mod robot_log;
 mod run;

@@ -1,19 +1,24 @@
 //! `aquamilr hardware virtual`: virtual 2XL430 servos on a pseudo-terminal, served in real time
-//! until killed, optionally the simulated robot's (`--sim`), optionally on a noisy line
-//! (`--spoiled-fraction`), so the robot workflow, and its troubleshooting, can be rehearsed
-//! without a robot.
+//! until killed, powered up as the robot file's servos (`--robot`), optionally the simulated
+//! robot's (`--sim`, judged as a trial and written to `--out`), optionally on a noisy line
+//! (`--spoiled-fraction`), so the robot workflow, a lab's own script, and its troubleshooting
+//! can be rehearsed without a robot.
 
 use std::path::{Path, PathBuf};
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 use anyhow::Context;
-use aquamilr_control::dynamixel::{RobotConfig, SERVO_COUNT};
+use aquamilr_control::RealTimeClock;
+use aquamilr_control::dynamixel::SERVO_COUNT;
 use aquamilr_io::load_scenario;
-use aquamilr_servo_bus::{BusConfig, LineNoise, PtyOptions, PtyServer, ServeClock, VirtualBus};
+use aquamilr_servo_bus::{
+    BusConfig, EepromSettings, LineNoise, PtyOptions, PtyServer, ServeClock, ThreadPreference, VirtualBus,
+};
 use aquamilr_sim::Model;
-use aquamilr_sim_bus::SimBridge;
+use aquamilr_sim_bus::{LiveRobot, Progress, RehearsalRecord, TrialEnd, stored_settings};
 use clap::Args;
 
+use super::rehearsal_files;
 use super::robot_file;
 use super::stop::StopRequest;
 use crate::UsageError;
@@ -31,10 +36,16 @@ pub struct VirtualArgs {
     /// the registers report its pulleys and loads.
     #[arg(long, value_name = "SCENARIO")]
     sim: Option<PathBuf>,
-    /// With --sim: the robot file whose IDs, directions, zero offsets and pulley radius the
-    /// virtual servos use [default: the lab's robot in extended position mode].
+    /// The robot file: the servos power up with what it says their EEPROM holds (IDs,
+    /// operating mode, baud code, limits), and with --sim its directions, zero offsets and
+    /// pulley radius map the pulleys [default: factory servos, IDs 1..=N; with --sim the
+    /// default robot file's mapping].
     #[arg(long)]
     robot: Option<PathBuf>,
+    /// With --sim: write the rehearsal's trial here when it ends and on Ctrl-C or SIGTERM
+    /// (trial.json with the bus's tallies and host stalls, trajectory.csv, trial.svg, trial.html).
+    #[arg(long, value_name = "DIR")]
+    out: Option<PathBuf>,
     /// With --sim: the trial seed that draws the start pose, as `aquamilr run --seed`.
     #[arg(long, default_value_t = 1)]
     seed: u64,
@@ -54,27 +65,48 @@ fn usage(message: String) -> anyhow::Error {
     anyhow::Error::new(UsageError(anyhow::anyhow!(message)))
 }
 
-/// The robot file of a simulated bus: given, or the lab's robot in extended position mode (the
-/// paper's gait moves a cable more than one pulley turn).
-pub fn sim_robot(path: Option<&Path>) -> anyhow::Result<RobotConfig> {
-    match path {
-        Some(path) => robot_file::load(path),
-        None => Ok(RobotConfig::default()),
-    }
+/// What is served: idle servos, or the simulated robot and its rehearsal.
+struct Served {
+    bus: VirtualBus,
+    /// A line saying what it is.
+    what: String,
+    rehearsal: Option<Rehearsal>,
 }
 
-/// The bus to serve, and a line saying what it is.
-fn build_bus(args: &VirtualArgs) -> anyhow::Result<(VirtualBus, String)> {
+/// The simulated robot, running, and where its trial goes.
+struct Rehearsal {
+    live: LiveRobot,
+    model: Model,
+    out: Option<PathBuf>,
+}
+
+/// The bus to serve.
+fn build(args: &VirtualArgs) -> anyhow::Result<Served> {
+    let robot = args.robot.as_deref().map(robot_file::load).transpose()?;
+    let eeprom = robot.as_ref().map_or_else(EepromSettings::default, stored_settings);
+    let powered = if robot.is_some() { "as the robot file stores them" } else { "factory settings" };
     let Some(scenario_path) = &args.sim else {
-        if args.robot.is_some() {
-            return Err(usage("--robot only applies with --sim".into()));
+        if args.out.is_some() {
+            return Err(usage("--out only applies with --sim (a trial needs the simulated robot)".into()));
         }
         if args.servos == 0 {
             return Err(usage("--servos 0 is out of range: allowed 1..=252".into()));
         }
-        let bus = VirtualBus::new(&BusConfig::with_servo_count(args.servos))
-            .map_err(|error| usage(format!("--servos {}: {error}", args.servos)))?;
-        return Ok((bus, format!("{} virtual 2XL430-W250 servos, IDs 1..={}", args.servos, args.servos)));
+        let config = match &robot {
+            Some(robot) if usize::from(args.servos) != SERVO_COUNT => {
+                return Err(usage(format!(
+                    "--robot serves the robot file's {SERVO_COUNT} servos; --servos {} is not 10",
+                    args.servos
+                )));
+            }
+            Some(robot) => BusConfig { servo_ids: robot.ids().to_vec(), eeprom },
+            None => BusConfig::with_servo_count(args.servos),
+        };
+        let ids = config.servo_ids.clone();
+        let bus =
+            VirtualBus::new(&config).map_err(|error| usage(format!("--servos {}: {error}", args.servos)))?;
+        let what = format!("{} virtual 2XL430-W250 servos, IDs {ids:?}, {powered}", ids.len());
+        return Ok(Served { bus, what, rehearsal: None });
     };
     if usize::from(args.servos) != SERVO_COUNT {
         return Err(usage(format!(
@@ -82,18 +114,25 @@ fn build_bus(args: &VirtualArgs) -> anyhow::Result<(VirtualBus, String)> {
             args.servos
         )));
     }
+    if let Some(out) = &args.out
+        && out.join("trial.json").exists()
+    {
+        return Err(usage(format!("--out {}: already holds a trial; choose another folder", out.display())));
+    }
     let loaded = load_scenario(scenario_path, &[]).map_err(|error| usage(format!("{error:#}")))?;
     let model = Model::new(&loaded.scenario).map_err(|error| usage(format!("{error:#}")))?;
-    let robot = sim_robot(args.robot.as_deref())?;
-    let bridge = SimBridge::new(model, &robot, args.seed).map_err(|error| usage(format!("{error:#}")))?;
-    let bus = bridge.virtual_bus()?;
+    let mapping = robot.unwrap_or_default();
+    let live = LiveRobot::spawn(model.clone(), &mapping, args.seed, RealTimeClock::new())
+        .map_err(|error| usage(format!("{error:#}")))?;
+    let bus = live.virtual_bus(eeprom)?;
     let what = format!(
-        "the simulated robot of {} (seed {}) on servos {:?}",
+        "the simulated robot of {} (seed {}) on servos {:?}, {powered} (operating mode {})",
         loaded.scenario.name,
         args.seed,
-        bridge.ids()
+        live.ids(),
+        eeprom.operating_mode
     );
-    Ok((bus, what))
+    Ok(Served { bus, what, rehearsal: Some(Rehearsal { live, model, out: args.out.clone() }) })
 }
 
 /// Refuses a `--link` path that holds anything but a symbolic link.
@@ -121,7 +160,7 @@ pub fn run(args: VirtualArgs) -> anyhow::Result<()> {
     if let Some(link) = &args.link {
         check_link(link)?;
     }
-    let (mut bus, what) = build_bus(&args)?;
+    let Served { mut bus, what, rehearsal } = build(&args)?;
     let noise = LineNoise { spoiled_fraction: args.spoiled_fraction, seed: args.noise_seed };
     bus.set_line_noise(noise).map_err(|error| usage(format!("--spoiled-fraction: {error}")))?;
     let what = if noise.spoiled_fraction > 0.0 {
@@ -130,7 +169,12 @@ pub fn run(args: VirtualArgs) -> anyhow::Result<()> {
         what
     };
     let stop = StopRequest::install()?;
-    let options = PtyOptions { baud_rate: args.baud, clock: ServeClock::RealTime, ..PtyOptions::default() };
+    let options = PtyOptions {
+        baud_rate: args.baud,
+        clock: ServeClock::RealTime,
+        run_first: true,
+        ..PtyOptions::default()
+    };
     let (server, host_end) = PtyServer::spawn(bus, &options)?;
     // The server keeps the device open; this process needs no host end of its own.
     drop(host_end);
@@ -142,12 +186,101 @@ pub fn run(args: VirtualArgs) -> anyhow::Result<()> {
     println!("{}", device.display());
     let linked = args.link.as_ref().map(|link| format!(" (link {})", link.display())).unwrap_or_default();
     eprintln!("serving {what} on {}{linked}; Ctrl-C to stop", device.display());
-    while !stop.is_requested() && server.is_running() {
-        std::thread::sleep(Duration::from_millis(50));
+    match server.preference() {
+        Some(Ok(ThreadPreference::RealTime)) | None => {}
+        Some(Ok(ThreadPreference::Nice(nice))) => eprintln!(
+            "note: the bus thread runs at nice {nice}, not real-time (that needs root or CAP_SYS_NICE): \
+             on a busy host some replies may be late"
+        ),
+        Some(Err(why)) => {
+            eprintln!(
+                "note: the bus thread runs at a normal priority ({why}): on a busy host replies may be late"
+            )
+        }
     }
+    let rehearsed = match rehearsal {
+        Some(rehearsal) => rehearse(rehearsal, &server, &stop),
+        None => {
+            while !stop.is_requested() && server.is_running() {
+                std::thread::sleep(Duration::from_millis(50));
+            }
+            Ok(())
+        }
+    };
     if let Some(link) = &args.link {
         let _already_gone = std::fs::remove_file(link);
     }
     server.stop().context("the virtual bus stopped with an error")?;
+    rehearsed
+}
+
+/// How often the rehearsal says where the body is.
+const PROGRESS_EVERY: Duration = Duration::from_secs(1);
+
+/// Serves the simulated robot until a stop: one progress line a second; when the trial ends,
+/// its folder and a line saying the servos keep answering; at the stop, the folder again (with
+/// the final tallies), or the trial as it stands if it was not over.
+fn rehearse(rehearsal: Rehearsal, server: &PtyServer, stop: &StopRequest) -> anyhow::Result<()> {
+    let Rehearsal { live, model, out } = rehearsal;
+    let write = |record: &RehearsalRecord| -> anyhow::Result<()> {
+        let Some(dir) = &out else { return Ok(()) };
+        let tallies = server
+            .with_bus(|bus| bus.servos().iter().map(|servo| (servo.id(), servo.tally)).collect::<Vec<_>>());
+        rehearsal_files::write(dir, &model, record, &tallies)
+    };
+    let mut next_line = Instant::now();
+    let mut decided = None;
+    while !stop.is_requested() && server.is_running() && live.is_running() {
+        if let Some(record) = live.take_decided() {
+            write(&record)?;
+            eprintln!("{}; the servos keep answering, Ctrl-C to stop", ending(&record, out.as_deref()));
+            decided = Some(record);
+        }
+        if Instant::now() >= next_line {
+            eprintln!("{}", progress_line(&live.progress()));
+            next_line += PROGRESS_EVERY;
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    let record = live.stop().context("the simulated robot stopped with an error")?;
+    match (decided, record) {
+        (_, None) => eprintln!("no trial: the host never switched a servo's torque on"),
+        (Some(_), Some(record)) => write(&record)?,
+        (None, Some(record)) => {
+            write(&record)?;
+            eprintln!("{}", ending(&record, out.as_deref()));
+        }
+    }
     Ok(())
+}
+
+/// The progress line: trial time, the head, the outcome so far.
+fn progress_line(progress: &Progress) -> String {
+    let head = format!("head at ({:.3}, {:.3}) m", progress.head.x_m, progress.head.y_m);
+    let Some(t_s) = progress.t_s else {
+        return format!("waiting for the host to switch torque on; {head}");
+    };
+    let so_far = match progress.decided {
+        Some((outcome, at_s)) => format!("{} at t = {at_s:.1} s", outcome.name()),
+        None => "running".into(),
+    };
+    let stalls = match progress.stalls.count {
+        0 => String::new(),
+        count => format!(", {count} host stall(s), longest {:.2} s", progress.stalls.longest_s),
+    };
+    format!("t {t_s:6.1} s: {head}, {:.2} m from its start; {so_far}{stalls}", progress.distance_m)
+}
+
+/// The line that says how the trial ended and where it went.
+fn ending(record: &RehearsalRecord, out: Option<&Path>) -> String {
+    let result = &record.result;
+    let how = match record.end {
+        TrialEnd::Decided => format!("trial over: {}", result.outcome.name()),
+        TrialEnd::Stopped => "trial stopped before it was decided (written as a timeout)".into(),
+    };
+    let written = out.map(|dir| format!(" -> {}", dir.display())).unwrap_or_default();
+    format!(
+        "{how} after {:.2} m in {:.1} s ({:.4} m/s), {} host stall(s){written}",
+        result.distance_m, result.duration_s, result.mean_speed_m_s, record.stalls.count
+    )
 }
