@@ -60,7 +60,7 @@ pub use packet::{
     encode_instruction, encode_status, instruction,
 };
 pub use parser::{Frame, InstructionParser, MAX_PACKET_LENGTH};
-pub use priority::{FIRST_NICE, ThreadPreference, run_this_thread_first, set_this_thread_nice};
+pub use priority::{RunFirst, SERVE_FIRST, ThreadPreference, run_this_thread_first, set_this_thread_nice};
 #[cfg(unix)]
 pub use pty::{PtyOptions, PtyServer};
 pub use servo::VirtualServo;

@@ -4,37 +4,55 @@
 //!
 //! A low nice value is not enough on Linux: with autogroups (one per session, the default) it
 //! orders threads only within their session, and a session that also runs the host's own
-//! busy-waiting SDK waits its turn behind every other session. The real-time FIFO policy, at
-//! its lowest priority, comes before all of them; a thread that sleeps between requests, as
-//! the server does, takes almost nothing from the rest.
+//! busy-waiting SDK waits its turn behind every other session. The real-time FIFO policy comes
+//! before all of them; a thread that sleeps between short bursts of work, as the server does,
+//! takes almost nothing from the rest.
 
 /// How a thread came to be run first.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum ThreadPreference {
-    /// The real-time FIFO policy, lowest priority: before every time-shared thread.
-    RealTime,
+    /// The real-time FIFO policy at this priority (1 = lowest): before every time-shared thread.
+    RealTime(u8),
     /// Time-shared, at this nice value (the real-time policy was refused).
     Nice(i32),
 }
 
-/// The nice value a thread gets when the real-time policy is refused: the lowest.
-pub const FIRST_NICE: i32 = -20;
+/// Where a thread asks to run: a real-time FIFO priority, and the nice value to fall back on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct RunFirst {
+    /// FIFO priority, 1..=99 (1 = lowest).
+    pub real_time_priority: u8,
+    /// Nice value if the real-time policy is refused, -20..=19.
+    pub fallback_nice: i32,
+}
 
-/// Runs the calling thread first: the real-time FIFO policy, or failing that (no privilege:
-/// root or CAP_SYS_NICE is needed) nice [`FIRST_NICE`]; an error if both are refused.
-pub fn run_this_thread_first() -> Result<ThreadPreference, String> {
+/// The thread that answers the host: first of all (FIFO 2, else nice -20).
+pub const SERVE_FIRST: RunFirst = RunFirst { real_time_priority: 2, fallback_nice: -20 };
+
+/// Runs the calling thread first: the real-time FIFO policy at `first.real_time_priority`, or
+/// failing that (no privilege: root or CAP_SYS_NICE is needed) nice `first.fallback_nice`; an
+/// error if both are refused. A thread that does this must sleep between short bursts of
+/// work, as the bus server and the physics do.
+pub fn run_this_thread_first(first: RunFirst) -> Result<ThreadPreference, String> {
     use thread_priority::{
-        RealtimeThreadSchedulePolicy, ThreadPriority, ThreadSchedulePolicy, set_thread_priority_and_policy,
-        thread_native_id,
+        RealtimeThreadSchedulePolicy, ThreadPriority, ThreadPriorityValue, ThreadSchedulePolicy,
+        set_thread_priority_and_policy, thread_native_id,
     };
     let fifo = ThreadSchedulePolicy::Realtime(RealtimeThreadSchedulePolicy::Fifo);
-    match set_thread_priority_and_policy(thread_native_id(), ThreadPriority::Min, fifo) {
-        Ok(()) => Ok(ThreadPreference::RealTime),
-        Err(real_time) => match set_this_thread_nice(FIRST_NICE) {
-            Ok(()) => Ok(ThreadPreference::Nice(FIRST_NICE)),
-            Err(nice) => {
-                Err(format!("real-time policy refused ({real_time:?}), nice {FIRST_NICE} refused ({nice})"))
-            }
+    let real_time = ThreadPriorityValue::try_from(first.real_time_priority)
+        .map_err(|error| format!("{error:?}"))
+        .and_then(|value| {
+            set_thread_priority_and_policy(thread_native_id(), ThreadPriority::Crossplatform(value), fifo)
+                .map_err(|error| format!("{error:?}"))
+        });
+    match real_time {
+        Ok(()) => Ok(ThreadPreference::RealTime(first.real_time_priority)),
+        Err(real_time) => match set_this_thread_nice(first.fallback_nice) {
+            Ok(()) => Ok(ThreadPreference::Nice(first.fallback_nice)),
+            Err(nice) => Err(format!(
+                "real-time policy refused ({real_time}), nice {} refused ({nice})",
+                first.fallback_nice
+            )),
         },
     }
 }

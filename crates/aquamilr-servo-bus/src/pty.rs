@@ -11,7 +11,7 @@ use serial2::SerialPort;
 
 use crate::bus::{ServoSnapshot, VirtualBus};
 use crate::error::BusError;
-use crate::priority::{ThreadPreference, run_this_thread_first};
+use crate::priority::{RunFirst, ThreadPreference, run_this_thread_first};
 use crate::transport::{ServeClock, lock_bus, serve_stream};
 
 /// How to serve a bus on a pseudo-terminal.
@@ -23,9 +23,10 @@ pub struct PtyOptions {
     pub clock: ServeClock,
     /// How long one server read waits before checking `stop` and the clock (s).
     pub poll_interval_s: f64,
-    /// Serve from a thread the operating system runs first ([`run_this_thread_first`]), so
-    /// that replies go out at once on a busy host; `false` keeps the spawner's priority.
-    pub run_first: bool,
+    /// Serve from a thread the operating system runs first ([`run_this_thread_first`], e.g.
+    /// [`SERVE_FIRST`](crate::SERVE_FIRST)), so that replies go out at once on a busy host;
+    /// `None` keeps the spawner's priority.
+    pub run_first: Option<RunFirst>,
 }
 
 impl Default for PtyOptions {
@@ -35,7 +36,7 @@ impl Default for PtyOptions {
             baud_rate: 1_000_000,
             clock: ServeClock::Manual,
             poll_interval_s: 0.002,
-            run_first: false,
+            run_first: None,
         }
     }
 }
@@ -79,7 +80,7 @@ impl PtyServer {
         let (run_first, (told, hear)) = (options.run_first, std::sync::mpsc::channel());
         let thread = std::thread::Builder::new().name("aquamilr-servo-bus".into()).spawn(move || {
             let _slave = keep_slave_open;
-            let _spawner_waits = told.send(run_first.then(run_this_thread_first));
+            let _spawner_waits = told.send(run_first.map(run_this_thread_first));
             serve_stream(&mut device_end, &thread_bus, &thread_stop, clock)
         })?;
         let preference = hear.recv().unwrap_or(None);

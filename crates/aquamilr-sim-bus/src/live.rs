@@ -9,7 +9,7 @@ use std::thread::JoinHandle;
 use aquamilr_control::Clock;
 use aquamilr_control::dynamixel::slots::SERVO_COUNT;
 use aquamilr_control::dynamixel::{CableServo, RobotConfig};
-use aquamilr_servo_bus::{BusConfig, EepromSettings, VirtualBus, set_this_thread_nice};
+use aquamilr_servo_bus::{BusConfig, EepromSettings, RunFirst, VirtualBus, run_this_thread_first};
 use aquamilr_sim::Model;
 
 use crate::axis::{RobotLink, SimAxis};
@@ -21,11 +21,11 @@ use crate::robot::{AxisCommand, AxisState, Drives, start_world_with};
 /// How long the physics thread waits between looks while the trial has not started, s.
 const IDLE_POLL_S: f64 = 0.002;
 
-/// The physics thread's nice value: ahead of the host's other time-shared work, behind the
-/// bus thread (which runs first, [`run_this_thread_first`](aquamilr_servo_bus::run_this_thread_first)),
-/// so that it keeps up with the wall clock on a busy host without ever delaying a reply. Not
-/// real-time: catching up after a stall, it computes flat out.
-pub const PHYSICS_NICE: i32 = -10;
+/// The physics thread runs first too, just behind the bus thread
+/// ([`SERVE_FIRST`](aquamilr_servo_bus::SERVE_FIRST)), so that it keeps up with the wall clock on
+/// a busy host without ever delaying a reply: real-time FIFO 1, else nice -10. A step takes
+/// tens of microseconds, so even a catch-up after a long stall is over in milliseconds.
+pub const PHYSICS_FIRST: RunFirst = RunFirst { real_time_priority: 1, fallback_nice: -10 };
 
 /// What the bus side and the physics thread share; each holds the lock only to copy.
 #[derive(Debug)]
@@ -177,7 +177,7 @@ fn run<C: Clock>(
     exchange: &Mutex<Exchange>,
     stop: &AtomicBool,
 ) -> Option<RehearsalRecord> {
-    let _runs_at_the_spawners_priority_if_refused = set_this_thread_nice(PHYSICS_NICE);
+    let _runs_at_the_spawners_priority_if_refused = run_this_thread_first(PHYSICS_FIRST);
     let mut rehearsal = Rehearsal::new(model, world, servos, seed);
     let mut decided_published = false;
     while !stop.load(Ordering::Acquire) {

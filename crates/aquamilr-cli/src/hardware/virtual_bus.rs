@@ -12,7 +12,8 @@ use aquamilr_control::RealTimeClock;
 use aquamilr_control::dynamixel::SERVO_COUNT;
 use aquamilr_io::load_scenario;
 use aquamilr_servo_bus::{
-    BusConfig, EepromSettings, LineNoise, PtyOptions, PtyServer, ServeClock, ThreadPreference, VirtualBus,
+    BusConfig, EepromSettings, LineNoise, PtyOptions, PtyServer, SERVE_FIRST, ServeClock, ThreadPreference,
+    VirtualBus,
 };
 use aquamilr_sim::Model;
 use aquamilr_sim_bus::{LiveRobot, Progress, RehearsalRecord, TrialEnd, stored_settings};
@@ -172,7 +173,7 @@ pub fn run(args: VirtualArgs) -> anyhow::Result<()> {
     let options = PtyOptions {
         baud_rate: args.baud,
         clock: ServeClock::RealTime,
-        run_first: true,
+        run_first: Some(SERVE_FIRST),
         ..PtyOptions::default()
     };
     let (server, host_end) = PtyServer::spawn(bus, &options)?;
@@ -187,7 +188,7 @@ pub fn run(args: VirtualArgs) -> anyhow::Result<()> {
     let linked = args.link.as_ref().map(|link| format!(" (link {})", link.display())).unwrap_or_default();
     eprintln!("serving {what} on {}{linked}; Ctrl-C to stop", device.display());
     match server.preference() {
-        Some(Ok(ThreadPreference::RealTime)) | None => {}
+        Some(Ok(ThreadPreference::RealTime(_))) | None => {}
         Some(Ok(ThreadPreference::Nice(nice))) => eprintln!(
             "note: the bus thread runs at nice {nice}, not real-time (that needs root or CAP_SYS_NICE): \
              on a busy host some replies may be late"
