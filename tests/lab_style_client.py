@@ -120,6 +120,7 @@ def main():
     parser.add_argument("--duration", type=float, default=60.0, help="seconds of gait")
     parser.add_argument("--frequency", type=float, default=0.15, help="gait frequency, Hz")
     parser.add_argument("--tolerance", type=float, default=1000.0, help="ticks from the previous goal that count as following")
+    parser.add_argument("--fixed-g", type=float, default=None, help="hold G here instead of the lab's feedback on the loads")
     parser.add_argument("--report", required=True, help="where the JSON report goes")
     args = parser.parse_args()
 
@@ -171,7 +172,7 @@ def main():
         largest_load = max(largest_load, *load.values())
         for servo_id in IDS:
             followed[servo_id] += abs(present[servo_id] - previous[servo_id]) <= args.tolerance
-        g = compliance.update(load)
+        g = compliance.update(load) if args.fixed_g is None else [args.fixed_g] * JOINTS
         t_s = (tick + 1) * PERIOD_S
         alpha = [
             AMPLITUDE_DEG * math.sin(2 * math.pi * SPATIAL_FREQ * k / JOINTS + 2 * math.pi * args.frequency * t_s)

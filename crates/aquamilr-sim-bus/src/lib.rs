@@ -13,11 +13,17 @@
 //! or tension, per `compliance.load_signal`) as Present Load. An overload in the simulation
 //! latches the Overload bit of Hardware Error Status.
 //!
-//! The physics steps inside the call of the last axis to reach a time, so the axes called
-//! before it in that bus step report the state one bus step old. Served in real time the step
-//! is a server turn (a few ms); on a manual clock follow each advance with a zero one
-//! ([`advance_settled`]). It is not a protocol implementation (that is `aquamilr-servo-bus`),
-//! not a physics engine (that is `aquamilr-sim`) and does no I/O.
+//! Two ways to run it. [`SimBridge`], for deterministic tests on a manual clock: the physics
+//! steps inside the call of the last axis to reach a time, so the axes called before it in that
+//! bus step report the state one bus step old; follow each advance with a zero one
+//! ([`advance_settled`]). [`LiveRobot`], for `hardware virtual --sim`: the physics runs on a
+//! thread of its own with the wall clock, each axis posts its command and copies the latest
+//! state (a reply never waits on the physics), and the run is a [`Rehearsal`], judged by the
+//! trial rules of `aquamilr run`, its host stalls counted. [`stored_settings`] is what the robot
+//! file says the servos' EEPROM holds, for them to power up with.
+//!
+//! It is not a protocol implementation (that is `aquamilr-servo-bus`), not a physics engine (that
+//! is `aquamilr-sim`) and does no I/O; the only clock it reads is the one [`LiveRobot`] is given.
 //!
 //! ```
 //! use aquamilr_control::dynamixel::RobotConfig;

@@ -148,7 +148,8 @@ impl LiveRobot {
     }
 
     /// Stops the physics and returns the trial as it stands (see [`Rehearsal::record`]);
-    /// `None` if it never started.
+    /// `None` if it never started. The thread looks at the request between steps, so its clock
+    /// must reach the next step's time (a wall clock does within 5 ms).
     pub fn stop(mut self) -> Result<Option<RehearsalRecord>, BridgeError> {
         self.stop.store(true, Ordering::Release);
         match self.thread.take() {
