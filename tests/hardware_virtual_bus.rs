@@ -59,4 +59,11 @@ fn bad_virtual_bus_arguments_exit_2() {
         aquamilr(&["hardware", "virtual", "--sim", &regular, "--servos", "5"], dir.path());
     assert_eq!(code, 2, "{stderr}");
     assert!(stderr.contains("--servos 5"), "{stderr}");
+    // A rehearsal never overwrites an earlier one.
+    std::fs::create_dir(dir.path().join("done")).unwrap();
+    std::fs::write(dir.path().join("done/trial.json"), "{}").unwrap();
+    let (code, _, stderr) =
+        aquamilr(&["hardware", "virtual", "--sim", &regular, "--out", "done"], dir.path());
+    assert_eq!(code, 2, "{stderr}");
+    assert!(stderr.contains("--out done: already holds a trial"), "{stderr}");
 }

@@ -9,6 +9,7 @@
 //! Position are answered by every servo, and the goals written are taken; released 0.4 s of
 //! clock later, the physics has stepped every 5 ms step of those 0.4 s (nothing dropped), has
 //! counted one stall of about 0.4 s, and its pulleys have moved to the goals written meanwhile.
+//! (At power-up, as on the servo, Goal Position starts at Present Position: torque on holds.)
 
 use std::sync::{Arc, Condvar, Mutex};
 use std::time::{Duration, Instant};
@@ -89,6 +90,10 @@ fn a_held_physics_neither_delays_a_reply_nor_loses_time() {
     let live = LiveRobot::spawn(Model::new(&scenario).unwrap(), &robot, 1, clock.clone()).unwrap();
     let mut bus = live.virtual_bus(stored_settings(&robot)).unwrap();
     assert_ne!(stored_settings(&robot), EepromSettings::default(), "mode 4 stored");
+    for id in 1..=10 {
+        let table = &bus.servo(id).unwrap().table;
+        assert_eq!(table.value(address::GOAL_POSITION), table.value(address::PRESENT_POSITION), "ID {id}");
+    }
 
     // Torque on: the trial starts at the physics' next look, 2 ms of clock later.
     for id in 1..=10 {

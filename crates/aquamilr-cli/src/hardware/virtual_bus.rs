@@ -103,7 +103,8 @@ fn build(args: &VirtualArgs) -> anyhow::Result<Served> {
             Some(robot) => BusConfig { servo_ids: robot.ids().to_vec(), eeprom },
             None => BusConfig::with_servo_count(args.servos),
         };
-        let ids = config.servo_ids.clone();
+        let mut ids = config.servo_ids.clone();
+        ids.sort_unstable();
         let bus =
             VirtualBus::new(&config).map_err(|error| usage(format!("--servos {}: {error}", args.servos)))?;
         let what = format!("{} virtual 2XL430-W250 servos, IDs {ids:?}, {powered}", ids.len());
@@ -126,12 +127,11 @@ fn build(args: &VirtualArgs) -> anyhow::Result<Served> {
     let live = LiveRobot::spawn(model.clone(), &mapping, args.seed, RealTimeClock::new())
         .map_err(|error| usage(format!("{error:#}")))?;
     let bus = live.virtual_bus(eeprom)?;
+    let mut ids = live.ids();
+    ids.sort_unstable();
     let what = format!(
-        "the simulated robot of {} (seed {}) on servos {:?}, {powered} (operating mode {})",
-        loaded.scenario.name,
-        args.seed,
-        live.ids(),
-        eeprom.operating_mode
+        "the simulated robot of {} (seed {}) on servos {ids:?}, {powered} (operating mode {})",
+        loaded.scenario.name, args.seed, eeprom.operating_mode
     );
     Ok(Served { bus, what, rehearsal: Some(Rehearsal { live, model, out: args.out.clone() }) })
 }
