@@ -60,12 +60,18 @@ pub fn serve_stream<S: Read + Write>(
             }
             if received > 0 { bus.receive_latest(&buffer[..received]) } else { Vec::new() }
         };
+        // Replies due at once go out in one write (one hand-over to the host's side of a
+        // pseudo-terminal); a held-back one waits its delay first.
+        let mut due = Vec::new();
         for reply in &replies {
             if reply.delay_s > 0.0 {
+                stream.write_all(&due)?;
+                due.clear();
                 std::thread::sleep(Duration::from_secs_f64(reply.delay_s));
             }
-            stream.write_all(&reply.bytes)?;
+            due.extend_from_slice(&reply.bytes);
         }
+        stream.write_all(&due)?;
         if !replies.is_empty() {
             stream.flush()?;
         }
