@@ -3,11 +3,11 @@
 use std::path::PathBuf;
 
 use anyhow::Context;
-use aquamilr_io::viewer::{TRIAL_PAGE, replay_html, trial_replay};
-use aquamilr_io::{
-    CsvTable, Override, TrialFiles, TrialReport, load_scenario, summary_line, trajectory, trial_svg,
-};
+use aquamilr_files::trajectory::{Layout, TickTable};
+use aquamilr_files::{Override, TrialFile, TrialFiles, load_scenario, summary_line, trajectory};
+use aquamilr_report::trial_svg;
 use aquamilr_sim::{Model, TickRecord, run_trial};
+use aquamilr_viewer::{TRIAL_PAGE, replay_html, trial_replay};
 use clap::Args;
 
 use crate::UsageError;
@@ -42,23 +42,23 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
         .collect::<Result<Vec<_>, _>>()
         .map_err(|e| usage(e.into()))?;
     let loaded = load_scenario(&args.scenario, &overrides).map_err(|e| usage(e.into()))?;
-    let model = Model::new(&loaded.scenario).map_err(|e| usage(e.into()))?;
+    let model = Model::new(&loaded.scenario);
     let mut ticks: Vec<TickRecord> = Vec::new();
     let result = run_trial(&model, args.seed, &mut ticks).map_err(|e| usage(e.into()))?;
 
     let out = args.out.unwrap_or_else(|| {
         PathBuf::from("results/runs").join(format!("{}-seed{}", loaded.scenario.name, args.seed))
     });
-    let report = TrialReport::new(&model.scenario, &result);
+    let report = TrialFile::new(&loaded.scenario, &result);
     let trajectory_csv = trajectory::to_csv(&ticks);
-    // The replay reads the CSV just written, exactly as `aquamilr view` reads it from disk.
-    let table = CsvTable::from_bytes(&out.join("trajectory.csv"), &trajectory_csv)?;
-    let report_value = serde_json::to_value(&report)?;
-    let replay = trial_replay(&report_value, &out.join("trial.json"), &table)
+    // The replay reads trajectory.csv's own cells from the ticks in memory: what `aquamilr view`
+    // reads from the file, without formatting and parsing them again.
+    let table = TickTable::new(&out.join("trajectory.csv"), &ticks, Layout::Trajectory);
+    let replay = trial_replay(&report, &out.join("trial.json"), &table)
         .with_context(|| format!("drawing {}", out.join(TRIAL_PAGE).display()))?;
     let files = TrialFiles {
         report_json: report.to_json(),
-        picture_svg: trial_svg(&model, &ticks, &result, &out.join("trial.svg"))?,
+        picture_svg: trial_svg(&model, &loaded.scenario.name, &ticks, &result, &out.join("trial.svg"))?,
         replay_html: replay_html(&replay),
         trajectory_csv,
     };
@@ -66,7 +66,7 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
     if args.json {
         print!("{}", files.report_json);
     } else {
-        println!("{} -> {}", summary_line(&model.scenario, &result), out.display());
+        println!("{} -> {}", summary_line(&loaded.scenario, &result), out.display());
     }
     Ok(())
 }

@@ -2,18 +2,19 @@
 //! [`aquamilr_validate::validate`] and prints its table (or, with `--json`, the whole result as
 //! JSON); exit 0 unless a check fails (1), 2 for bad input.
 //!
-//! The limits, and why the paper's settings pass and a 0.5 Hz gait fails, are in the README
-//! ("Validating before deploying").
+//! The limits, and why the paper's settings pass and a 0.5 Hz gait fails, are in
+//! `docs/hardware.md` ("Validate").
 
 use std::path::PathBuf;
 
 use aquamilr_control::dynamixel::RobotConfig;
-use aquamilr_io::{Override, load_scenario};
-use aquamilr_sim::Model;
+use aquamilr_files::bounded_read::{self, read_text};
+use aquamilr_files::{Override, load_scenario};
 use aquamilr_validate::{Baseline, Options, Validation, Verdict, validate};
 use clap::{Args, ValueEnum};
 
 use crate::UsageError;
+use crate::counts;
 use crate::sweep::default_jobs;
 
 /// Arguments of `aquamilr validate`.
@@ -26,13 +27,15 @@ pub struct ValidateArgs {
     #[arg(long)]
     robot: Option<PathBuf>,
     /// Simulated trials.
-    #[arg(long, default_value_t = 20)]
+    #[arg(long, default_value_t = 20, value_parser = counts::validate_trials,
+          help = counts::help("Simulated trials", counts::VALIDATE_TRIALS, "[default: 20]"))]
     trials: u64,
     /// Seed of the first trial; trial k uses seed + k, as `aquamilr run --seed`.
     #[arg(long, default_value_t = 1)]
     seed: u64,
     /// Worker threads [default: every core]; the result does not depend on it.
-    #[arg(long)]
+    #[arg(long, value_parser = counts::jobs,
+          help = counts::help("Worker threads; the result does not depend on it", counts::JOBS, "[default: every core]"))]
     jobs: Option<usize>,
     /// What a feedback controller's traversal rate is compared with: the same scenario at
     /// fixed G (feedback off, the base G, the same seeds), or nothing.
@@ -67,8 +70,8 @@ fn usage(message: String) -> anyhow::Error {
 fn robot(args: &ValidateArgs) -> anyhow::Result<(RobotConfig, String)> {
     match &args.robot {
         Some(path) => {
-            let text = std::fs::read_to_string(path)
-                .map_err(|error| usage(format!("cannot read the robot file {}: {error}", path.display())))?;
+            let text = read_text(path, bounded_read::DOCUMENT)
+                .map_err(|error| usage(format!("the robot file: {error}")))?;
             let robot = RobotConfig::from_json(&text)
                 .map_err(|error| usage(format!("robot file {}: {error}", path.display())))?;
             Ok((robot, path.display().to_string()))
@@ -89,7 +92,6 @@ pub fn run(args: ValidateArgs) -> anyhow::Result<()> {
         .collect::<Result<Vec<_>, _>>()
         .map_err(|error| usage(format!("{error:#}")))?;
     let loaded = load_scenario(&args.scenario, &overrides).map_err(|error| usage(format!("{error:#}")))?;
-    let model = Model::new(&loaded.scenario).map_err(|error| usage(format!("{error:#}")))?;
     let (robot, robot_name) = robot(&args)?;
     let options = Options {
         trials: args.trials,
@@ -101,7 +103,8 @@ pub fn run(args: ValidateArgs) -> anyhow::Result<()> {
         },
         saturation_limit: args.saturation_limit,
     };
-    let validation = validate(&model, &robot, &options).map_err(|error| usage(format!("{error:#}")))?;
+    let validation =
+        validate(&loaded.scenario, &robot, &options).map_err(|error| usage(format!("{error:#}")))?;
     if args.json {
         println!("{}", serde_json::to_string_pretty(&validation)?);
     } else {

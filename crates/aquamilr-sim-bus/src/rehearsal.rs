@@ -19,9 +19,6 @@ use aquamilr_sim::{Judge, Model, Outcome, Pose2, SimRobot, TrialResult, World};
 
 use crate::robot::{AxisCommand, AxisState, Drives};
 
-/// Slack on the step count, in steps, so that float times land on their step.
-const STEP_EPSILON: f64 = 1e-6;
-
 /// Times the physics fell behind the time it was given by more than one control period, and
 /// caught up in whole steps: the host did not run it (a busy or suspended machine).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -129,12 +126,12 @@ impl<'m> Rehearsal<'m> {
         };
         let dt_s = self.model.dt_s();
         let t_s = now_s - started_at_s;
-        let due = (t_s / dt_s + STEP_EPSILON).floor() as u64;
+        let due = self.model.steps_due(t_s);
         if due <= self.robot.steps {
             return;
         }
         let late_s = t_s - (self.robot.steps + 1) as f64 * dt_s;
-        if late_s > self.model.tick_s() {
+        if late_s > self.model.tick_s {
             self.stalls.count += 1;
             self.stalls.longest_s = self.stalls.longest_s.max(late_s);
         }
@@ -160,7 +157,7 @@ impl<'m> Rehearsal<'m> {
         }
         let steps_per_tick = self.model.steps_per_tick as u64;
         let tick = self.robot.steps / steps_per_tick;
-        let t_s = tick as f64 * self.model.tick_s();
+        let t_s = tick as f64 * self.model.tick_s;
         let reading = match self.robot.read() {
             Ok(reading) => reading,
             Err(never) => match never {},
@@ -260,7 +257,7 @@ mod tests {
             "trial": {"max_time_s": 3.0}
         }))
         .unwrap();
-        Model::new(&scenario).unwrap()
+        Model::new(&scenario)
     }
 
     fn rehearsal(model: &Model) -> Rehearsal<'_> {

@@ -87,7 +87,7 @@ fn a_held_physics_neither_delays_a_reply_nor_loses_time() {
     let scenario = Scenario::from_value(serde_json::json!({"lattice": {"layout": "none"}})).unwrap();
     let robot = RobotConfig::default();
     let clock = TestClock::default();
-    let live = LiveRobot::spawn(Model::new(&scenario).unwrap(), &robot, 1, clock.clone()).unwrap();
+    let live = LiveRobot::spawn(Model::new(&scenario), &robot, 1, clock.clone()).unwrap();
     let mut bus = live.virtual_bus(stored_settings(&robot)).unwrap();
     assert_ne!(stored_settings(&robot), EepromSettings::default(), "mode 4 stored");
     for id in 1..=10 {

@@ -12,12 +12,14 @@ use parry2d_f64::math::{Pose, Vector};
 use parry2d_f64::shape::{Ball, Capsule};
 use rand::RngExt;
 
-use crate::body::{Pose2, centred_poses};
+use aquamilr_control::{Pose2, SEGMENT_COUNT};
+
+use crate::body::centred_poses;
 use crate::error::SimError;
-use crate::hull::segment_hull;
-use crate::model::Model;
-use crate::record::{Outcome, TrialResult};
-use crate::scenario::SEGMENT_COUNT;
+use crate::model::{Model, segment_hull};
+use crate::record::{Discard, Outcome, TrialResult};
+use crate::rules::Moment;
+use crate::scenario::StartReading;
 use crate::seed::{Stream, rng};
 use crate::world::World;
 
@@ -32,13 +34,13 @@ pub struct Start {
 
 /// Whether the hull at `poses` keeps `clearance_m` from every post.
 pub fn clear_of_posts(model: &Model, poses: &[Pose2; SEGMENT_COUNT], clearance_m: f64) -> bool {
-    let post = Ball::new(model.post_radius_m());
+    let post = Ball::new(model.post_radius_m);
     poses.iter().enumerate().all(|(k, pose)| {
         let shape = segment_hull(model, k);
         let hull =
             Capsule::new(Vector::new(shape.back_m, 0.0), Vector::new(shape.front_m, 0.0), shape.radius_m);
         let at = Pose::new(Vector::new(pose.x_m, pose.y_m), pose.heading_rad);
-        let reach = shape.reach_m() + model.post_radius_m() + clearance_m;
+        let reach = shape.reach_m() + model.post_radius_m + clearance_m;
         model.posts_m.iter().all(|centre| {
             if (centre[0] - pose.x_m).hypot(centre[1] - pose.y_m) > reach {
                 return true;
@@ -51,29 +53,62 @@ pub fn clear_of_posts(model: &Model, poses: &[Pose2; SEGMENT_COUNT], clearance_m
     })
 }
 
-/// Draws the start: the body in its t = 0 gait shape, its centre uniform in the region less
-/// `trial.start_margin_m`, its heading uniform, redrawn until clear of every post.
+/// How far inside its side an edge start puts the head segment's centre, m.
+pub const EDGE_START_INSET_M: f64 = 0.05;
+/// An edge start's heading: inward within this much, rad (30 deg).
+pub const EDGE_START_SPREAD_RAD: f64 = std::f64::consts::FRAC_PI_6;
+
+/// Draws the start: the body in its t = 0 gait shape, redrawn until clear of every post. Inside
+/// (`trial.start`, the default): its centre uniform in the region less `trial.start_margin_m`,
+/// its heading uniform. At the edge: a side drawn at random, the head segment's centre
+/// [`EDGE_START_INSET_M`] inside it in the side's middle half, heading in within
+/// [`EDGE_START_SPREAD_RAD`].
 pub fn place(model: &Model, seed: u64) -> Result<Start, SimError> {
-    let trial = &model.scenario.trial;
-    let [width, height] = model.scenario.lattice.region_m;
-    let margin = trial.start_margin_m;
+    use std::f64::consts::{FRAC_PI_2, PI};
+    let placement = &model.placement;
+    let [width, height] = model.rules.region_m;
+    let margin = placement.margin_m;
     let alpha_rad = model.controller.gait.suggested_angles_rad(0.0);
     let lengths = model.segment_lengths_m();
     let mut rng = rng(seed, Stream::Placement);
-    for _ in 0..trial.placement_attempts {
-        let centre = [rng.random_range(margin..=width - margin), rng.random_range(margin..=height - margin)];
-        let heading = rng.random_range(-std::f64::consts::PI..std::f64::consts::PI);
-        let poses = centred_poses(&lengths, centre, heading, &alpha_rad);
-        if clear_of_posts(model, &poses, trial.start_clearance_m) {
+    for _ in 0..placement.attempts {
+        let poses = match placement.start {
+            StartReading::Inside => {
+                let centre =
+                    [rng.random_range(margin..=width - margin), rng.random_range(margin..=height - margin)];
+                let heading = rng.random_range(-PI..PI);
+                centred_poses(&lengths, centre, heading, &alpha_rad)
+            }
+            StartReading::Edge => {
+                let side = rng.random_range(0..4u32);
+                let along = rng.random_range(0.25..=0.75);
+                let spread = rng.random_range(-EDGE_START_SPREAD_RAD..=EDGE_START_SPREAD_RAD);
+                let inset = EDGE_START_INSET_M;
+                let (head, inward) = match side {
+                    0 => ([along * width, inset], FRAC_PI_2),
+                    1 => ([width - inset, along * height], PI),
+                    2 => ([along * width, height - inset], -FRAC_PI_2),
+                    _ => ([inset, along * height], 0.0),
+                };
+                let mut poses = centred_poses(&lengths, [0.0, 0.0], inward + spread, &alpha_rad);
+                let shift = [head[0] - poses[0].x_m, head[1] - poses[0].y_m];
+                for pose in &mut poses {
+                    pose.x_m += shift[0];
+                    pose.y_m += shift[1];
+                }
+                poses
+            }
+        };
+        if clear_of_posts(model, &poses, placement.clearance_m) {
             return Ok(Start { poses, alpha_rad });
         }
     }
-    Err(SimError::Placement { attempts: trial.placement_attempts, body_length_m: model.body_length_m() })
+    Err(SimError::Placement { attempts: placement.attempts, body_length_m: model.body_length_m() })
 }
 
-/// The controller of `model`; an invalid configuration is reported under its scenario key.
-pub fn controller(model: &Model) -> Result<Controller, SimError> {
-    Controller::new(model.controller.clone()).map_err(crate::model::controller_error)
+/// The controller of `model`, at rest.
+pub fn controller(model: &Model) -> Controller {
+    Controller::new(model.controller.clone())
 }
 
 /// The start of a trial, as the simulator and the simulated bus both begin: the body placed for
@@ -82,7 +117,7 @@ pub fn controller(model: &Model) -> Result<Controller, SimError> {
 pub fn start_world(model: &Model, seed: u64) -> Result<World, SimError> {
     let start = place(model, seed)?;
     let idle = [CablePair::<ServoReading>::default(); JOINT_COUNT];
-    let first_goals = controller(model)?.tick(0.0, &idle).goals_m;
+    let first_goals = controller(model).tick(0.0, &idle).goals_m;
     Ok(World::new(model, &start.poses, &start.alpha_rad, &first_goals))
 }
 
@@ -91,7 +126,7 @@ pub fn start_world(model: &Model, seed: u64) -> Result<World, SimError> {
 pub fn servo_reading(model: &Model, world: &World, joint: usize, side: Side) -> ServoReading {
     ServoReading {
         cable_length_m: world.cables()[joint].get(side).length_m,
-        load_fraction: world.registers()[joint].get(side).reading(model.scenario.compliance.load_signal),
+        load_fraction: world.registers()[joint].get(side).reading(model.load_signal),
     }
 }
 
@@ -113,14 +148,6 @@ impl<'a> SimRobot<'a> {
     /// The robot in `world`, its time taken as 0.
     pub fn from_world(model: &'a Model, world: World) -> Self {
         Self { model, world, steps: 0 }
-    }
-
-    /// Integrates one control period.
-    pub fn advance_tick(&mut self) {
-        for _ in 0..self.model.steps_per_tick {
-            self.world.step(self.model);
-            self.steps += 1;
-        }
     }
 }
 
@@ -145,9 +172,9 @@ impl Plant for SimRobot<'_> {
         self.steps as f64 * self.model.dt_s()
     }
 
-    /// Integrates whole `sim.dt_s` steps up to `t_s`.
+    /// Integrates the whole `sim.dt_s` steps due by `t_s` ([`Model::steps_due`]).
     fn advance_to(&mut self, t_s: f64) -> Result<(), Infallible> {
-        let due = (t_s / self.model.dt_s()).round() as u64;
+        let due = self.model.steps_due(t_s);
         while self.steps < due {
             self.world.step(self.model);
             self.steps += 1;
@@ -230,23 +257,23 @@ impl<'m, S: Sink> Judge<'m, S> {
         })
     }
 
+    /// The trial's rules ([`crate::rules::TrialRules::decide`]) at this tick: the head one jam
+    /// window (in ticks) before is the head of `jam_window_ticks` ticks ago.
     fn outcome(&self, tick: &TickRecord) -> Option<Outcome> {
         let (model, body) = (self.model, tick.body());
         let k = self.heads.len();
         let window = model.jam_window_ticks;
-        if body.longest_stall_s >= model.servo.overload_time_s {
-            Some(Outcome::MotorFailure)
-        } else if !model.in_region(body.head.x_m, body.head.y_m) {
-            Some(Outcome::Traversed)
-        } else if k >= window
-            && self.heads[k - window].distance_m(&body.head) < model.scenario.trial.jam_distance_m
-        {
-            Some(Outcome::Jammed)
-        } else if tick.t_s >= model.scenario.trial.max_time_s - 1e-9 {
-            Some(Outcome::Timeout)
-        } else {
-            None
-        }
+        let position = |pose: &Pose2| [pose.x_m, pose.y_m];
+        let start = self.heads.first().unwrap_or(&body.head);
+        model.rules.decide(&Moment {
+            t_s: tick.t_s,
+            head_m: position(&body.head),
+            head_window_before_m: (k >= window).then(|| position(&self.heads[k - window])),
+            longest_stall_s: body.longest_stall_s,
+            last: model.rules.out_of_time(tick.t_s),
+            start_head_m: position(start),
+            start_heading_rad: Some(start.heading_rad),
+        })
     }
 }
 
@@ -265,16 +292,58 @@ impl<S: Sink> Sink for Judge<'_, S> {
     }
 }
 
+/// Placements an operator tries for one trial when `trial.restart_failures_within_periods` is
+/// set: the first, and up to nine more.
+pub const MAX_PLACEMENTS: u64 = 10;
+
+/// The seed of placement `attempt` (1, 2, ...) of trial seed `seed`, when the operator places the
+/// robot again.
+pub fn replacement_seed(seed: u64, attempt: u64) -> u64 {
+    seed.wrapping_mul(0x9E37_79B9_7F4A_7C15).wrapping_add(attempt)
+}
+
 /// Runs one trial with trial seed `seed`: the control loop on the simulated robot, judged
 /// (traversed, jammed, motor failure, timeout) after every tick; every tick goes to `sink`.
+///
+/// With `trial.restart_failures_within_periods`, an operator who sees a motor failure within
+/// that time places the robot again: each placement is first run that long with nothing
+/// recorded, and the trial is the first placement ([`replacement_seed`]) that does not fail so
+/// early (or the last of [`MAX_PLACEMENTS`]), run again from its start into `sink`. Its result
+/// keeps the trial's seed.
 pub fn run_trial<S: Sink>(model: &Model, seed: u64, sink: &mut S) -> Result<TrialResult, SimError>
 where
     S::Error: std::fmt::Display,
 {
-    let mut controller = controller(model)?;
+    let window_s = model.placement.restart_failures_within_s;
+    let mut placement_seed = seed;
+    if window_s > 0.0 {
+        for attempt in 1..MAX_PLACEMENTS {
+            let early = run_placement(model, placement_seed, &mut Discard, window_s)?;
+            if early.is_none_or(|result| result.outcome != Outcome::MotorFailure) {
+                break;
+            }
+            placement_seed = replacement_seed(seed, attempt);
+        }
+    }
+    let result = run_placement(model, placement_seed, sink, f64::INFINITY)?
+        .ok_or(SimError::Stopped { t_s: model.rules.max_time_s })?;
+    Ok(TrialResult { seed, ..result })
+}
+
+/// Runs placement seed `seed` until the rules decide or `until_s` has passed (then None).
+fn run_placement<S: Sink>(
+    model: &Model,
+    seed: u64,
+    sink: &mut S,
+    until_s: f64,
+) -> Result<Option<TrialResult>, SimError>
+where
+    S::Error: std::fmt::Display,
+{
+    let mut controller = controller(model);
     let mut robot = SimRobot::from_world(model, start_world(model, seed)?);
     let mut judge = Judge::new(model, sink);
-    let schedule = Schedule { rate_hz: model.scenario.control.rate_hz, duration_s: f64::INFINITY };
+    let schedule = Schedule { rate_hz: model.rate_hz, duration_s: until_s };
     let report = control_loop::run(&mut controller, &mut robot, schedule, &mut judge);
     let t_s = schedule.time_s(report.ticks_run);
     match report.end {
@@ -282,5 +351,9 @@ where
         LoopEnd::Faulted { cause, .. } => match cause {},
         LoopEnd::Completed | LoopEnd::Stopped { .. } => {}
     }
-    judge.result(seed, robot.steps).ok_or(SimError::Stopped { t_s })
+    match judge.result(seed, robot.steps) {
+        Some(result) => Ok(Some(result)),
+        None if until_s.is_finite() => Ok(None),
+        None => Err(SimError::Stopped { t_s }),
+    }
 }

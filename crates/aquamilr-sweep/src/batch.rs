@@ -34,10 +34,7 @@ where
     S::Error: std::fmt::Display,
     F: Fn(&BatchTrial) -> S + Sync,
 {
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(jobs.max(1))
-        .build()
-        .map_err(|e| SweepError::Sink(format!("cannot start {jobs} worker threads: {e}")))?;
+    let pool = crate::runner::thread_pool(jobs)?;
     pool.install(|| {
         trials
             .par_iter()
@@ -70,7 +67,7 @@ mod tests {
                 "trial": {"max_time_s": 1.0}
             }))
             .unwrap();
-            Model::new(&scenario).unwrap()
+            Model::new(&scenario)
         };
         let trials =
             [(0, 5), (1, 5), (0, 2), (1, 9), (0, 7)].map(|(model, seed)| BatchTrial { model, seed }).to_vec();

@@ -4,16 +4,15 @@
 use std::path::{Path, PathBuf};
 use std::time::{SystemTime, UNIX_EPOCH};
 
-use anyhow::Context;
 use aquamilr_control::dynamixel::slots::joint_side;
 use aquamilr_control::dynamixel::{
-    DynamixelRobot, FaultCause, ReplyFault, ReplyTally, RobotConfig, RunReport, StartMode, run as run_loop,
+    DynamixelRobot, FaultCause, ReplyFault, RobotConfig, RunReport, StartMode, run as run_loop,
 };
 use aquamilr_control::{Controller, LoopEnd};
-use aquamilr_io::{load_scenario, write_atomically};
-use aquamilr_sim::{Model, Scenario};
+use aquamilr_files::run_file::{OverrunRecord, ReplySummary, RunReplies};
+use aquamilr_files::{IoError, RunEnd, RunFile, RunMode, load_scenario, write_atomically};
+use aquamilr_sim::Scenario;
 use clap::Args;
-use serde_json::json;
 
 use super::robot_file::{self, backend_error};
 use super::robot_log::RobotLog;
@@ -59,12 +58,11 @@ struct Plan {
 
 fn plan(args: RobotRunArgs) -> anyhow::Result<Plan> {
     let loaded = load_scenario(&args.scenario, &[]).map_err(|error| usage(format!("{error:#}")))?;
-    let model = Model::new(&loaded.scenario).map_err(|error| usage(format!("{error:#}")))?;
-    let controller = Controller::new(model.controller.clone()).map_err(|error| usage(error.to_string()))?;
+    let controller = Controller::new(loaded.scenario.controller().clone());
     let robot = robot_file::with_port(robot_file::load(&args.robot)?, args.port);
     let scenario = &loaded.scenario;
     robot
-        .check_scenario(scenario.servo.pulley_radius_mm, scenario.control.rate_hz)
+        .check_scenario(scenario.servo.pulley_radius_mm, scenario.controller())
         .map_err(|error| usage(format!("robot file {}: {error}", args.robot.display())))?;
     let duration_s = args.duration.unwrap_or(loaded.scenario.trial.max_time_s);
     if !(duration_s.is_finite() && duration_s > 0.0) {
@@ -78,23 +76,38 @@ fn plan(args: RobotRunArgs) -> anyhow::Result<Plan> {
         return Err(usage(format!("{} already holds a robot log; choose another --log", log_dir.display())));
     }
     let mode = if args.dry_run { StartMode::DryRun } else { StartMode::Live };
-    Ok(Plan { scenario: loaded.scenario, controller, robot, duration_s, mode, log_dir })
+    Ok(Plan { scenario: loaded.scenario.into_scenario(), controller, robot, duration_s, mode, log_dir })
 }
 
-/// Runs the plan on the robot.
+/// Creates the log folder and its trajectory.csv. Nothing has touched the bus yet: a log that
+/// cannot be created leaves no empty log behind and says that torque was never switched on.
+fn create_log(log_dir: &Path, stop: StopRequest) -> anyhow::Result<RobotLog> {
+    let log_path = log_dir.join("trajectory.csv");
+    let created = std::fs::create_dir_all(log_dir)
+        .map_err(|reason| IoError::Write { path: log_dir.to_path_buf(), reason }.into())
+        .and_then(|()| RobotLog::create(&log_path, stop));
+    created.map_err(|error| {
+        let _best_effort = std::fs::remove_file(&log_path);
+        let _only_if_empty = std::fs::remove_dir(log_dir);
+        anyhow::anyhow!(
+            "the log could not be created ({error:#}): nothing was sent to the servos, torque was never switched on"
+        )
+    })
+}
+
+/// Runs the plan on the robot. Once the loop has ended, the torque state is reported first (with
+/// why the run stopped, if it stopped early), before run.json is written: whatever fails after
+/// it (a full disk), the operator knows whether the servos are off.
 pub fn run(args: RobotRunArgs) -> anyhow::Result<()> {
     let Plan { scenario, mut controller, robot, duration_s, mode, log_dir } = plan(args)?;
-    std::fs::create_dir_all(&log_dir).with_context(|| format!("creating {}", log_dir.display()))?;
     let stop = StopRequest::install()?;
-
-    let log_path = log_dir.join("trajectory.csv");
-    let mut log = RobotLog::create(&log_path, stop)?;
+    let mut log = create_log(&log_dir, stop)?;
     let started = match DynamixelRobot::open(&robot, &controller, mode) {
         Ok(robot) => robot,
         Err(error) => {
             // Nothing ran: leave no empty log behind to block the same --log next time.
             drop(log);
-            let _best_effort = std::fs::remove_file(&log_path);
+            let _best_effort = std::fs::remove_file(log_dir.join("trajectory.csv"));
             let _only_if_empty = std::fs::remove_dir(&log_dir);
             return Err(backend_error(error));
         }
@@ -110,9 +123,7 @@ pub fn run(args: RobotRunArgs) -> anyhow::Result<()> {
         run_loop(&mut controller, started, &mut aquamilr_control::RealTimeClock::new(), duration_s, &mut log);
 
     let reason = why_it_stopped(&report, &log, &robot);
-    write_summary(&log_dir, &scenario, &robot, mode, &report, reason.as_deref(), duration_s)?;
     let shutdown = &report.shutdown;
-    // What happened first, then the torque state.
     let torque = if shutdown.all_confirmed() {
         format!("torque confirmed off on {:?}", shutdown.confirmed_off)
     } else {
@@ -122,8 +133,23 @@ pub fn run(args: RobotRunArgs) -> anyhow::Result<()> {
             shutdown.unconfirmed, shutdown.confirmed_off
         )
     };
-    if let Some(reason) = reason {
-        anyhow::bail!("{reason}; {torque}; log in {}", log_dir.display());
+    // What happened first, then the torque state: reported before anything else is written.
+    let safety = match &reason {
+        Some(reason) => format!("{reason}; {torque}"),
+        None => torque.clone(),
+    };
+    eprintln!("{safety}");
+    drop(log);
+    if let Err(error) =
+        write_summary(&log_dir, &scenario, &robot, mode, &report, reason.as_deref(), duration_s)
+    {
+        anyhow::bail!(
+            "the log could not be written ({error:#}); {safety}; the log in {} is incomplete",
+            log_dir.display()
+        );
+    }
+    if reason.is_some() {
+        anyhow::bail!("{safety}; log in {}", log_dir.display());
     }
     if !shutdown.all_confirmed() {
         anyhow::bail!("{torque}");
@@ -191,27 +217,6 @@ fn to_ms(t_s: f64) -> f64 {
     (t_s * 1000.0).round() / 1000.0
 }
 
-/// Every servo's replies, sorted by ID, and their sum: `{intact, corrupt, no_reply,
-/// corrupt_fraction, servos: [{id, intact, corrupt, no_reply}]}`.
-fn replies_json(tally: &ReplyTally) -> serde_json::Value {
-    let total = tally.total();
-    let servos: Vec<_> = tally
-        .servos()
-        .iter()
-        .map(|servo| {
-            let counts = servo.replies;
-            json!({"id": servo.id, "intact": counts.intact, "corrupt": counts.corrupt, "no_reply": counts.no_reply})
-        })
-        .collect();
-    json!({
-        "intact": total.intact,
-        "corrupt": total.corrupt,
-        "no_reply": total.no_reply,
-        "corrupt_fraction": total.corrupt_fraction(),
-        "servos": servos,
-    })
-}
-
 /// `run.json`: what ran, on what, how it ended, and how the servos' replies went.
 fn write_summary(
     dir: &Path,
@@ -222,42 +227,37 @@ fn write_summary(
     reason: Option<&str>,
     duration_s: f64,
 ) -> anyhow::Result<()> {
-    let mut outcome = match &report.outcome {
-        LoopEnd::Completed => json!({"kind": "completed"}),
-        LoopEnd::Stopped { tick } => json!({"kind": "stopped", "tick": tick}),
-        LoopEnd::Faulted { tick, t_s, cause } => {
-            json!({"kind": "faulted", "tick": tick, "t_s": t_s, "cause": cause.to_string()})
-        }
+    let reason = reason.map(str::to_string);
+    let outcome = match &report.outcome {
+        LoopEnd::Completed => RunEnd::Completed,
+        LoopEnd::Stopped { tick } => RunEnd::Stopped { tick: *tick },
+        LoopEnd::Faulted { tick, t_s, cause } => RunEnd::Faulted {
+            tick: *tick,
+            t_s: *t_s,
+            cause: cause.to_string(),
+            overload: cause.overload(),
+            reason,
+        },
         LoopEnd::SinkFailed { tick, error } => {
-            json!({"kind": "log_failed", "tick": tick, "error": error.to_string()})
+            RunEnd::LogFailed { tick: *tick, error: error.to_string(), reason }
         }
     };
-    if let Some(reason) = reason {
-        outcome["reason"] = json!(reason);
-    }
-    let overruns: Vec<_> = report
-        .overruns
-        .iter()
-        .map(|overrun| json!({"tick": overrun.tick, "overrun_s": overrun.overrun_s, "skipped_ticks": overrun.skipped_ticks}))
-        .collect();
-    let summary = json!({
-        "aquamilr_version": env!("CARGO_PKG_VERSION"),
-        "mode": if mode == StartMode::DryRun { "dry_run" } else { "live" },
-        "outcome": outcome,
-        "duration_s": duration_s,
-        "ticks_run": report.ticks_run,
-        "overruns": overruns,
-        "replies": {
-            "start_up": replies_json(&report.start_up_replies),
-            "run": replies_json(&report.replies),
+    let summary = RunFile {
+        aquamilr_version: env!("CARGO_PKG_VERSION").to_string(),
+        duration_s,
+        mode: if mode == StartMode::DryRun { RunMode::DryRun } else { RunMode::Live },
+        outcome,
+        overruns: report.overruns.iter().map(OverrunRecord::from).collect(),
+        replies: RunReplies {
+            start_up: ReplySummary::of(&report.start_up_replies),
+            run: ReplySummary::of(&report.replies),
         },
-        "torque_confirmed_off": report.shutdown.confirmed_off,
-        "torque_unconfirmed": report.shutdown.unconfirmed,
-        "robot": serde_json::from_str::<serde_json::Value>(&robot.to_json())?,
-        "scenario": serde_json::to_value(scenario)?,
-    });
-    let mut text = serde_json::to_string_pretty(&summary)?;
-    text.push('\n');
-    write_atomically(&dir.join("run.json"), text.as_bytes())?;
+        robot: robot.clone(),
+        scenario: scenario.clone(),
+        ticks_run: report.ticks_run,
+        torque_confirmed_off: report.shutdown.confirmed_off.clone(),
+        torque_unconfirmed: report.shutdown.unconfirmed.clone(),
+    };
+    write_atomically(&dir.join("run.json"), summary.to_json().as_bytes())?;
     Ok(())
 }

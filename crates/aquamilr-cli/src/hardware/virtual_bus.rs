@@ -10,12 +10,12 @@ use std::time::{Duration, Instant};
 use anyhow::Context;
 use aquamilr_control::RealTimeClock;
 use aquamilr_control::dynamixel::SERVO_COUNT;
-use aquamilr_io::load_scenario;
+use aquamilr_files::load_scenario;
 use aquamilr_servo_bus::{
     BusConfig, EepromSettings, LineNoise, PtyOptions, PtyServer, SERVE_FIRST, ServeClock, ThreadPreference,
     VirtualBus,
 };
-use aquamilr_sim::Model;
+use aquamilr_sim::{Model, ValidScenario};
 use aquamilr_sim_bus::{LiveRobot, Progress, RehearsalRecord, TrialEnd, stored_settings};
 use clap::Args;
 
@@ -77,6 +77,7 @@ struct Served {
 /// The simulated robot, running, and where its trial goes.
 struct Rehearsal {
     live: LiveRobot,
+    scenario: ValidScenario,
     model: Model,
     out: Option<PathBuf>,
 }
@@ -122,7 +123,7 @@ fn build(args: &VirtualArgs) -> anyhow::Result<Served> {
         return Err(usage(format!("--out {}: already holds a trial; choose another folder", out.display())));
     }
     let loaded = load_scenario(scenario_path, &[]).map_err(|error| usage(format!("{error:#}")))?;
-    let model = Model::new(&loaded.scenario).map_err(|error| usage(format!("{error:#}")))?;
+    let model = Model::new(&loaded.scenario);
     let mapping = robot.unwrap_or_default();
     let live = LiveRobot::spawn(model.clone(), &mapping, args.seed, RealTimeClock::new())
         .map_err(|error| usage(format!("{error:#}")))?;
@@ -133,7 +134,7 @@ fn build(args: &VirtualArgs) -> anyhow::Result<Served> {
         "the simulated robot of {} (seed {}) on servos {ids:?}, {powered} (operating mode {})",
         loaded.scenario.name, args.seed, eeprom.operating_mode
     );
-    Ok(Served { bus, what, rehearsal: Some(Rehearsal { live, model, out: args.out.clone() }) })
+    Ok(Served { bus, what, rehearsal: Some(Rehearsal { live, scenario: loaded.scenario, model, out: args.out.clone() }) })
 }
 
 /// Refuses a `--link` path that holds anything but a symbolic link.
@@ -222,12 +223,12 @@ const PROGRESS_EVERY: Duration = Duration::from_secs(1);
 /// its folder and a line saying the servos keep answering; at the stop, the folder again (with
 /// the final tallies), or the trial as it stands if it was not over.
 fn rehearse(rehearsal: Rehearsal, server: &PtyServer, stop: &StopRequest) -> anyhow::Result<()> {
-    let Rehearsal { live, model, out } = rehearsal;
+    let Rehearsal { live, scenario, model, out } = rehearsal;
     let write = |record: &RehearsalRecord| -> anyhow::Result<()> {
         let Some(dir) = &out else { return Ok(()) };
         let tallies = server
             .with_bus(|bus| bus.servos().iter().map(|servo| (servo.id(), servo.tally)).collect::<Vec<_>>());
-        rehearsal_files::write(dir, &model, record, &tallies)
+        rehearsal_files::write(dir, &scenario, &model, record, &tallies)
     };
     let mut next_line = Instant::now();
     let mut decided = None;
