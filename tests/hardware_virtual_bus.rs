@@ -45,7 +45,7 @@ fn bad_virtual_bus_arguments_exit_2() {
     std::fs::write(dir.path().join("taken"), "a file").unwrap();
     for (args, words) in [
         (vec!["hardware", "virtual", "--servos", "0"], "--servos 0"),
-        (vec!["hardware", "virtual", "--robot", "r.json"], "cannot read the robot file r.json"),
+        (vec!["hardware", "virtual", "--robot", "r.json"], "the robot file: cannot read r.json"),
         (vec!["hardware", "virtual", "--out", "rehearsal"], "--out only applies with --sim"),
         (vec!["hardware", "virtual", "--link", "taken"], "not a symbolic link"),
         (vec!["hardware", "virtual", "--sim", "missing.json"], "missing.json"),

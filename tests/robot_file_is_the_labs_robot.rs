@@ -25,9 +25,9 @@ use std::time::{Duration, Instant};
 
 use aquamilr_control::dynamixel::slots::joint_side;
 use aquamilr_control::dynamixel::{DynamixelRobot, RobotConfig, StartMode, bus_from_port};
-use aquamilr_control::{CableActuator, Controller, ControllerConfig, GoalLimits, JOINT_COUNT, Side};
+use aquamilr_control::{CableActuator, Controller, GoalLimits, JOINT_COUNT, Side};
 use aquamilr_servo_bus::{BusConfig, PtyOptions, PtyServer, VirtualBus, address};
-use aquamilr_sim::{Model, Scenario};
+use aquamilr_sim::Scenario;
 use aquamilr_sim_bus::stored_settings;
 
 /// The lab's straight-body goals, IDs 1..=10.
@@ -65,10 +65,10 @@ fn every_servo_gets_the_labs_goal_within_2_ticks() {
     let robot = RobotConfig::from_json(&std::fs::read_to_string(shipped("robot.json")).unwrap()).unwrap();
     let mut scenario: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(shipped("regular_lattice.json")).unwrap()).unwrap();
-    scenario["control"] = serde_json::json!({"goal_clamp": {}});
-    let model = Model::new(&Scenario::from_value(scenario).unwrap()).unwrap();
-    assert_eq!(model.scenario.gait.amplitude_deg, AMPLITUDE_DEG);
-    let controller = Controller::new(model.controller.clone()).unwrap();
+    scenario["control"]["goal_clamp"] = serde_json::json!({});
+    let scenario = Scenario::from_value(scenario).unwrap();
+    assert_eq!(scenario.gait.amplitude_deg, AMPLITUDE_DEG);
+    let controller = Controller::new(scenario.controller().clone());
 
     // The robot's servos as they power up (mode 4 in EEPROM), behind a pseudo-terminal.
     let config = BusConfig { servo_ids: robot.ids().to_vec(), eeprom: stored_settings(&robot) };
@@ -112,8 +112,9 @@ fn every_servo_gets_the_labs_goal_within_2_ticks() {
     // The check can fail: without the lab's clamp (at the joint's 80 deg range, no extra slack)
     // ID 1's slack branch at G = 1 stops 491 ticks short of the script's clamp, 3800 - 2295 - 500.
     assert_eq!(lab_goal(1, -55.0, 1.0), 1005);
-    let at_the_joint_range =
-        Controller::new(ControllerConfig { goal_clamp: None, ..model.controller.clone() }).unwrap();
+    let mut unclamped = scenario.controller_settings();
+    unclamped.control.goal_clamp = None;
+    let at_the_joint_range = Controller::new(unclamped.compile().unwrap());
     let goal_m = at_the_joint_range.goals_m(&[(-55f64).to_radians(); JOINT_COUNT], &[1.0; JOINT_COUNT]);
     let id_1 = backend.inner().servos()[4].right;
     assert_eq!(id_1.id, 1);

@@ -6,7 +6,9 @@ use std::path::Path;
 
 use anyhow::Context;
 use aquamilr_files::trajectory::{Layout, TickTable};
-use aquamilr_files::{HostStallCounts, RehearsalEnd, RehearsalPart, ServoBusCounts, TrialFile, TrialFiles, trajectory};
+use aquamilr_files::{
+    HostStallCounts, RehearsalEnd, RehearsalPart, ServoBusCounts, TrialFile, TrialFiles, trajectory,
+};
 use aquamilr_report::trial_svg;
 use aquamilr_servo_bus::ServoTally;
 use aquamilr_sim::{Model, ValidScenario};

@@ -134,7 +134,11 @@ fn build(args: &VirtualArgs) -> anyhow::Result<Served> {
         "the simulated robot of {} (seed {}) on servos {ids:?}, {powered} (operating mode {})",
         loaded.scenario.name, args.seed, eeprom.operating_mode
     );
-    Ok(Served { bus, what, rehearsal: Some(Rehearsal { live, scenario: loaded.scenario, model, out: args.out.clone() }) })
+    Ok(Served {
+        bus,
+        what,
+        rehearsal: Some(Rehearsal { live, scenario: loaded.scenario, model, out: args.out.clone() }),
+    })
 }
 
 /// Refuses a `--link` path that holds anything but a symbolic link.
