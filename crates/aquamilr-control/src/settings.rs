@@ -166,10 +166,7 @@ pub struct Control {
     #[schemars(extend("x-range" = "[1, 1000]", "x-unit" = "Hz"))]
     pub rate_hz: f64,
     /// Where goals are clamped, if not at the cable lengths of `body.joint_range_deg` (absent:
-    /// there): at the cable lengths of `angle_deg` of joint angle (lab code: 90; below
-    /// 180 deg less eq. 2's monotonic limit, where the shorter cable still has a length), both
-    /// bounds `extra_slack_mm` longer (lab code: 500 ticks of 2 pi 4.76 mm / 4096 = 3.651 mm;
-    /// 0 to 100 mm). `{}` is the lab script's clamp.
+    /// there): `{}` is the lab script's clamp.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub goal_clamp: Option<GoalClampSettings>,
 }
@@ -181,16 +178,20 @@ impl Default for Control {
 }
 
 /// `control.goal_clamp.*`: goals clamped to the cable lengths at `+-angle_deg` of joint angle,
-/// both bounds `extra_slack_mm` longer.
+/// both bounds `extra_slack_mm` longer. Absent (the default), goals are clamped at the cable
+/// lengths of `body.joint_range_deg`, with no extra slack.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(default, deny_unknown_fields)]
 pub struct GoalClampSettings {
-    /// The joint angle whose cable lengths bound the goals, deg (lab code: 90).
+    /// With `control.goal_clamp` given (absent: no such clamp, goals end at the cable lengths of
+    /// `body.joint_range_deg`), the joint angle whose cable lengths bound the goals, +- deg
+    /// (lab code: 90). Below 180 deg less the bend where eq. 2 stops being monotonic (96 deg
+    /// for the lab's geometry), where the shorter cable still has a length.
     #[schemars(extend("x-unit" = "deg"))]
     pub angle_deg: f64,
-    /// Cable paid out beyond both bounds, mm (lab code: 500 ticks of 2 pi 4.76 mm / 4096 =
-    /// 3.651 mm).
-    #[schemars(extend("x-unit" = "mm"))]
+    /// With `control.goal_clamp` given, cable paid out beyond both bounds of the clamp, mm (lab
+    /// code: 500 ticks of 2 pi 4.76 mm / 4096 = 3.651 mm).
+    #[schemars(extend("x-range" = "[0, 100]", "x-unit" = "mm"))]
     pub extra_slack_mm: f64,
 }
 
@@ -367,11 +368,7 @@ impl ControllerSettings {
                         format!("(0, {shortest_deg:.2}) deg, where the shorter cable still has a length"),
                     ));
                 }
-                let extra_mm = clamp.extra_slack_mm;
-                if !(extra_mm.is_finite() && (0.0..=100.0).contains(&extra_mm)) {
-                    return Err(out_of_range("control.goal_clamp.extra_slack_mm", extra_mm, "[0, 100] mm"));
-                }
-                (angle_deg.to_radians(), extra_mm * 1e-3)
+                (angle_deg.to_radians(), clamp.extra_slack_mm * 1e-3)
             }
         };
         Ok(ControllerConfig {

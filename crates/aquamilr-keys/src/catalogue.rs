@@ -103,6 +103,21 @@ pub(crate) fn resolved(root: &Value, schema: &Value) -> Map<String, Value> {
     out
 }
 
+/// The section an optional field holds (`Option<Section>`: the section or null), resolved; `None`
+/// for any other schema.
+pub(crate) fn optional_section(root: &Value, schema: &Map<String, Value>) -> Option<Map<String, Value>> {
+    let options = schema.get("anyOf").or_else(|| schema.get("oneOf"))?.as_array()?;
+    let is_null = |option: &Value| option.get("type").and_then(Value::as_str) == Some("null");
+    let [first, second] = options.as_slice() else { return None };
+    let section = match (is_null(first), is_null(second)) {
+        (false, true) => first,
+        (true, false) => second,
+        _ => return None,
+    };
+    let section = resolved(root, section);
+    section.contains_key("properties").then_some(section)
+}
+
 /// The range a schema declares, if any (a malformed one is a bug in the settings: it panics in
 /// the tests that list every key).
 pub(crate) fn declared_range(schema: &Map<String, Value>) -> Option<Range> {
@@ -158,7 +173,7 @@ fn kind_of(root: &Value, schema: &Map<String, Value>) -> (String, bool) {
 }
 
 /// Every key of the settings `root` (a JSON schema, [`schema_of`]), sorted by key (sections
-/// walked into).
+/// walked into, optional ones too: their keys apply when the section is given).
 pub fn catalogue(root: &Value) -> Vec<KeyInfo> {
     fn walk(
         root: &Value,
@@ -175,6 +190,10 @@ pub fn catalogue(root: &Value) -> Vec<KeyInfo> {
                 schema.get(NEVER_FREE).and_then(Value::as_str).map(str::to_string).or_else(|| never.clone());
             if schema.get("properties").is_some() {
                 walk(root, &schema, here, never_free, out);
+                continue;
+            }
+            if let Some(section) = optional_section(root, &schema) {
+                walk(root, &section, here, never_free, out);
                 continue;
             }
             let (kind, numeric) = kind_of(root, &schema);
@@ -252,6 +271,17 @@ mod tests {
         /// Count.
         #[schemars(extend("x-never-free" = "a count"))]
         count: u32,
+        /// Posts, if any.
+        posts: Option<Posts>,
+    }
+
+    /// An optional section.
+    #[derive(Default, Serialize, Deserialize, JsonSchema)]
+    #[serde(default)]
+    struct Posts {
+        /// Spacing, m.
+        #[schemars(extend("x-range" = "(0, 1]", "x-unit" = "m"))]
+        spacing_m: f64,
     }
 
     #[derive(Default, Serialize, Deserialize, JsonSchema)]
@@ -269,7 +299,15 @@ mod tests {
         let names: Vec<String> = keys.iter().map(|k| k.key.to_string()).collect();
         assert_eq!(
             names,
-            ["fluid.count", "fluid.drag", "fluid.file", "fluid.lengths_m", "gait.amplitude_deg", "gait.form"]
+            [
+                "fluid.count",
+                "fluid.drag",
+                "fluid.file",
+                "fluid.lengths_m",
+                "fluid.posts.spacing_m",
+                "gait.amplitude_deg",
+                "gait.form"
+            ]
         );
         let key = |name: &str| find(&keys, &Key::parse(name).unwrap()).unwrap();
         let amplitude = key("gait.amplitude_deg");
@@ -288,5 +326,8 @@ mod tests {
         assert_eq!(key("fluid.count").kind, "integer");
         assert_eq!(key("fluid.count").never_free.as_deref(), Some("a count"));
         assert_eq!(key("fluid.lengths_m[2]").key.to_string(), "fluid.lengths_m");
+        // An optional section's keys, as a present section's.
+        assert_eq!(key("fluid.posts.spacing_m").allowed().as_deref(), Some("(0, 1] m"));
+        assert!(key("fluid.posts.spacing_m").freeable());
     }
 }

@@ -5,7 +5,7 @@ use schemars::JsonSchema;
 use serde::Serialize;
 use serde_json::{Map, Value};
 
-use crate::catalogue::{UNIT, declared_range, resolved, schema_of};
+use crate::catalogue::{UNIT, declared_range, optional_section, resolved, schema_of};
 use crate::error::KeyError;
 use crate::key::Key;
 use crate::range::Range;
@@ -26,6 +26,10 @@ fn walk(root: &Value, schema: &Map<String, Value>, value: &Value, key: &Key) -> 
     if let Some(range) = declared_range(schema) {
         let unit = schema.get(UNIT).and_then(Value::as_str).unwrap_or("");
         return numbers_within(value, key, &range, unit);
+    }
+    if let Some(section) = optional_section(root, schema) {
+        // An optional section given: checked as any section (absent, it is null and has no keys).
+        return walk(root, &section, value, key);
     }
     let Some(properties) = schema.get("properties").and_then(Value::as_object) else { return Ok(()) };
     for (name, property) in properties {
@@ -89,17 +93,19 @@ mod tests {
         /// Steps.
         #[schemars(extend("x-range" = "[1, 64]"))]
         steps: u32,
+        /// A tail, if any.
+        tail: Option<Body>,
     }
 
     #[test]
     fn every_number_is_checked_and_named_by_its_key() {
-        let good = Settings { body: Body { lengths_m: vec![0.1, 0.2], width_m: 0.05 }, steps: 4 };
+        let good = Settings { body: Body { lengths_m: vec![0.1, 0.2], width_m: 0.05 }, steps: 4, tail: None };
         assert!(check(&good, &Key::root()).is_ok());
-        let long = Settings { body: Body { lengths_m: vec![0.1, 2.0], width_m: 0.05 }, steps: 4 };
+        let long = Settings { body: Body { lengths_m: vec![0.1, 2.0], width_m: 0.05 }, steps: 4, tail: None };
         let error = check(&long, &Key::root()).unwrap_err();
         assert_eq!(error.key, "body.lengths_m[1]");
         assert_eq!(error.message, "2 is out of range: allowed (0, 1] m");
-        let flat = Settings { body: Body { lengths_m: vec![], width_m: 0.0 }, steps: 4 };
+        let flat = Settings { body: Body { lengths_m: vec![], width_m: 0.0 }, steps: 4, tail: None };
         assert_eq!(check(&flat, &Key::root()).unwrap_err().message, "0 is out of range: allowed > 0 m");
         let many = Settings { steps: 65, ..good };
         let error = check(&many, &Key::parse("sim").unwrap()).unwrap_err();
@@ -107,7 +113,15 @@ mod tests {
             (error.key.as_str(), error.message.as_str()),
             ("sim.steps", "65 is out of range: allowed [1, 64]")
         );
-        let nan = Settings { body: Body { lengths_m: vec![f64::NAN], width_m: 1.0 }, steps: 1 };
+        let nan = Settings { body: Body { lengths_m: vec![f64::NAN], width_m: 1.0 }, steps: 1, tail: None };
         assert!(check(&nan, &Key::root()).unwrap_err().message.contains("not a finite number"));
+        // An optional section is checked when given.
+        let body = Body { lengths_m: vec![0.1], width_m: 0.5 };
+        let tail = Body { lengths_m: vec![0.1], width_m: 0.0 };
+        let error = check(&Settings { body, steps: 4, tail: Some(tail) }, &Key::root()).unwrap_err();
+        assert_eq!(
+            (error.key.as_str(), error.message.as_str()),
+            ("tail.width_m", "0 is out of range: allowed > 0 m")
+        );
     }
 }
