@@ -129,7 +129,7 @@ pub fn execute(plan: &Plan, out: &Path, jobs: usize) -> anyhow::Result<Execution
     aquamilr_sweep::run(plan, jobs, &finished, &sink)
         .with_context(|| format!("sweep {}", plan.definition.name))?;
     progress.finish();
-    let cost = sink.ledger.cost();
+    let cost = sink.ledger.finish().with_context(|| format!("writing {}", out.display()))?;
     let new = sink.new.into_inner().expect("records lock");
     let ran = new.len();
     let records = aquamilr_sweep::record::sorted(done.into_iter().chain(new).collect());

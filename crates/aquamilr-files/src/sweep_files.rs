@@ -681,15 +681,26 @@ impl CostLedger {
         let mut now = self.now.lock().expect("ledger lock");
         now.0 += 1;
         now.1 += record.duration_s;
-        let cost = self.total(*now);
-        let text = serde_json::to_string_pretty(&cost).expect("serializes") + "\n";
-        write_atomically(&self.path, text.as_bytes())
+        self.write(&self.total(*now))
     }
 
-    /// The folder's cost: every trial in it and its simulated time, the wall time of every
-    /// execution up to its last journalled trial (this one's up to now, if it ran any).
-    pub fn cost(&self) -> SweepCost {
-        self.total(*self.now.lock().expect("ledger lock"))
+    /// The folder's cost once this execution has run its trials: every trial in it and its
+    /// simulated time, the wall time of every execution up to its last journalled trial (this
+    /// one's up to now, if it ran any). Written to the ledger too if this execution ran trials:
+    /// the ledger then holds what sweep.json records, so a later execution that runs nothing
+    /// reports the same cost.
+    pub fn finish(&self) -> Result<SweepCost, IoError> {
+        let now = *self.now.lock().expect("ledger lock");
+        let cost = self.total(now);
+        if now.0 > 0 {
+            self.write(&cost)?;
+        }
+        Ok(cost)
+    }
+
+    fn write(&self, cost: &SweepCost) -> Result<(), IoError> {
+        let text = serde_json::to_string_pretty(cost).expect("serializes") + "\n";
+        write_atomically(&self.path, text.as_bytes())
     }
 
     fn total(&self, (ran, simulated_s): (usize, f64)) -> SweepCost {
