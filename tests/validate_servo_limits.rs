@@ -144,5 +144,9 @@ fn a_scenario_and_robot_file_that_disagree_are_refused() {
         "{message}"
     );
     let error = validate(&model("open_water.json", &[]), &RobotConfig::default(), &options(0)).unwrap_err();
-    assert_eq!(error.to_string(), "trials = 0 is out of range: allowed >= 1");
+    assert_eq!(
+        error.to_string(),
+        "trials = 0 is out of range: allowed 1..=1000 (1000 trials and their baseline are about 2 minutes \
+         of a 2-core machine; the paper's checks need 20)"
+    );
 }
