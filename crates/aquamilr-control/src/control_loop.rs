@@ -38,6 +38,35 @@ pub struct Observation {
     pub bus: Option<BusRecord>,
 }
 
+impl Observation {
+    /// The record of tick `tick` at `t_s` s: the controller's `decision`, the `reading` it was
+    /// made from, this observation, and how late the tick finished, `overrun_s` s.
+    pub fn record(
+        self,
+        tick: u64,
+        t_s: f64,
+        decision: &Tick,
+        reading: &RobotReading,
+        overrun_s: f64,
+    ) -> TickRecord {
+        TickRecord {
+            tick,
+            t_s,
+            alpha_suggested_rad: decision.alpha_suggested_rad,
+            alpha_rad: self.alpha_rad,
+            g: decision.g,
+            g_held: decision.g_held,
+            goal_m: self.goal_m,
+            cable_m: reading.map(|pair| pair.map(|servo| servo.cable_length_m)),
+            load: reading.map(|pair| pair.map(|servo| servo.load_fraction)),
+            shaft_torque_nm: self.shaft_torque_nm,
+            overrun_s,
+            body: self.body,
+            bus: self.bus,
+        }
+    }
+}
+
 /// When ticks happen: tick k at `k * (1 / rate_hz)` from the start, while before `duration_s`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Schedule {
@@ -153,22 +182,7 @@ pub fn run<P: Plant, S: Sink>(
         if overrun_s > 0.0 {
             overruns.push(Overrun { tick, t_s, overrun_s, skipped_ticks: next_tick - tick - 1 });
         }
-        let observed = plant.observe(&decision, &reading);
-        let record = TickRecord {
-            tick,
-            t_s,
-            alpha_suggested_rad: decision.alpha_suggested_rad,
-            alpha_rad: observed.alpha_rad,
-            g: decision.g,
-            g_held: decision.g_held,
-            goal_m: observed.goal_m,
-            cable_m: reading.map(|pair| pair.map(|servo| servo.cable_length_m)),
-            load: reading.map(|pair| pair.map(|servo| servo.load_fraction)),
-            shaft_torque_nm: observed.shaft_torque_nm,
-            overrun_s,
-            body: observed.body,
-            bus: observed.bus,
-        };
+        let record = plant.observe(&decision, &reading).record(tick, t_s, &decision, &reading, overrun_s);
         ticks_run += 1;
         match sink.record(&record) {
             Ok(true) => tick = next_tick,

@@ -169,22 +169,8 @@ impl<'m> Rehearsal<'m> {
             g_held: [false; JOINT_COUNT],
             goals_m: self.drives.goals_m(),
         };
-        let observed = self.robot.observe(&decision, &reading);
-        let record = TickRecord {
-            tick,
-            t_s,
-            alpha_suggested_rad: decision.alpha_suggested_rad,
-            alpha_rad: observed.alpha_rad,
-            g: decision.g,
-            g_held: decision.g_held,
-            goal_m: observed.goal_m,
-            cable_m: reading.map(|pair| pair.map(|servo| servo.cable_length_m)),
-            load: reading.map(|pair| pair.map(|servo| servo.load_fraction)),
-            shaft_torque_nm: observed.shaft_torque_nm,
-            overrun_s: 0.0,
-            body: observed.body,
-            bus: None,
-        };
+        // The simulated robot observes no bus of its own: the record's bus is None, as in a trial.
+        let record = self.robot.observe(&decision, &reading).record(tick, t_s, &decision, &reading, 0.0);
         let recorded: Result<bool, Infallible> = aquamilr_control::Sink::record(&mut self.judge, &record);
         let _go_on_is_the_judges = recorded;
         if self.judge.decided().is_some() {
