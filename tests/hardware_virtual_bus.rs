@@ -45,7 +45,8 @@ fn bad_virtual_bus_arguments_exit_2() {
     std::fs::write(dir.path().join("taken"), "a file").unwrap();
     for (args, words) in [
         (vec!["hardware", "virtual", "--servos", "0"], "--servos 0"),
-        (vec!["hardware", "virtual", "--robot", "r.json"], "--robot only applies with --sim"),
+        (vec!["hardware", "virtual", "--robot", "r.json"], "the robot file: cannot read r.json"),
+        (vec!["hardware", "virtual", "--out", "rehearsal"], "--out only applies with --sim"),
         (vec!["hardware", "virtual", "--link", "taken"], "not a symbolic link"),
         (vec!["hardware", "virtual", "--sim", "missing.json"], "missing.json"),
     ] {
@@ -58,4 +59,11 @@ fn bad_virtual_bus_arguments_exit_2() {
         aquamilr(&["hardware", "virtual", "--sim", &regular, "--servos", "5"], dir.path());
     assert_eq!(code, 2, "{stderr}");
     assert!(stderr.contains("--servos 5"), "{stderr}");
+    // A rehearsal never overwrites an earlier one.
+    std::fs::create_dir(dir.path().join("done")).unwrap();
+    std::fs::write(dir.path().join("done/trial.json"), "{}").unwrap();
+    let (code, _, stderr) =
+        aquamilr(&["hardware", "virtual", "--sim", &regular, "--out", "done"], dir.path());
+    assert_eq!(code, 2, "{stderr}");
+    assert!(stderr.contains("--out done: already holds a trial"), "{stderr}");
 }

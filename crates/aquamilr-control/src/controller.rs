@@ -24,8 +24,9 @@ pub struct ControllerConfig {
     /// Mechanical range of every joint, `|alpha| <=` this, rad.
     pub joint_range_rad: f64,
     /// `(shortest, longest)` goal length of each cable, m: the cable lengths at the ends of the
-    /// joint's range. Goals are clamped to them, as on the robot, so slack is never paid out
-    /// beyond what the joint can use.
+    /// joint's range (or of `control.goal_clamp`'s angle, both bounds its extra slack longer).
+    /// Goals are clamped to them, as on the robot, so slack is never paid out beyond what the
+    /// joint can use.
     pub goal_range_m: CablePair<(f64, f64)>,
     /// The control rate, Hz.
     pub rate_hz: f64,
@@ -86,15 +87,21 @@ impl Controller {
             }
             None => (self.config.g, [false; JOINT_COUNT]),
         };
+        let goals_m = self.goals_m(&alpha_suggested_rad, &g);
+        Tick { t_s, alpha_suggested_rad, g, g_held, goals_m }
+    }
+
+    /// The goals for suggested angles `alpha_rad` and compliances `g` of joints 1..=5: eq. 3
+    /// at the gait's amplitude, then the clamp, m.
+    pub fn goals_m(&self, alpha_rad: &[f64; JOINT_COUNT], g: &[f64; JOINT_COUNT]) -> CableGoals {
         let amplitude = self.config.gait.amplitude_rad;
-        let goals_m = std::array::from_fn(|joint| {
-            let lengths = self.config.policy.cable_lengths_m(amplitude, g[joint], alpha_suggested_rad[joint]);
+        std::array::from_fn(|joint| {
+            let lengths = self.config.policy.cable_lengths_m(amplitude, g[joint], alpha_rad[joint]);
             CablePair::from_fn(|side| {
                 let (shortest, longest) = *self.config.goal_range_m.get(side);
                 lengths.get(side).clamp(shortest, longest)
             })
-        });
-        Tick { t_s, alpha_suggested_rad, g, g_held, goals_m }
+        })
     }
 }
 

@@ -55,4 +55,6 @@ pub use gait::{JOINT_COUNT, SEGMENT_COUNT, Serpenoid};
 pub use limits::GoalLimits;
 pub use policy::{CompliancePolicy, PAPER_SLACK_M_PER_RAD, Policy};
 pub use record::{BodyRecord, BusRecord, Discard, Pose2, PostForce, Sink, TickRecord};
-pub use settings::{Cable, Compliance, Control, ControllerSettings, Gait, JOINT_RANGE_DEG, JointG};
+pub use settings::{
+    Cable, Compliance, Control, ControllerSettings, Gait, GoalClampSettings, JOINT_RANGE_DEG, JointG,
+};

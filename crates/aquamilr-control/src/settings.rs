@@ -165,11 +165,39 @@ pub struct Control {
     /// a trial (the simulator's cost rule).
     #[schemars(extend("x-range" = "[1, 1000]", "x-unit" = "Hz"))]
     pub rate_hz: f64,
+    /// Where goals are clamped, if not at the cable lengths of `body.joint_range_deg` (absent:
+    /// there): `{}` is the lab script's clamp.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub goal_clamp: Option<GoalClampSettings>,
 }
 
 impl Default for Control {
     fn default() -> Self {
-        Self { rate_hz: 20.0 }
+        Self { rate_hz: 20.0, goal_clamp: None }
+    }
+}
+
+/// `control.goal_clamp.*`: goals clamped to the cable lengths at `+-angle_deg` of joint angle,
+/// both bounds `extra_slack_mm` longer. Absent (the default), goals are clamped at the cable
+/// lengths of `body.joint_range_deg`, with no extra slack.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(default, deny_unknown_fields)]
+pub struct GoalClampSettings {
+    /// With `control.goal_clamp` given (absent: no such clamp, goals end at the cable lengths of
+    /// `body.joint_range_deg`), the joint angle whose cable lengths bound the goals, +- deg
+    /// (lab code: 90). Below 180 deg less the bend where eq. 2 stops being monotonic (96 deg
+    /// for the lab's geometry), where the shorter cable still has a length.
+    #[schemars(extend("x-unit" = "deg"))]
+    pub angle_deg: f64,
+    /// With `control.goal_clamp` given, cable paid out beyond both bounds of the clamp, mm (lab
+    /// code: 500 ticks of 2 pi 4.76 mm / 4096 = 3.651 mm).
+    #[schemars(extend("x-range" = "[0, 100]", "x-unit" = "mm"))]
+    pub extra_slack_mm: f64,
+}
+
+impl Default for GoalClampSettings {
+    fn default() -> Self {
+        Self { angle_deg: 90.0, extra_slack_mm: 3.651 }
     }
 }
 
@@ -328,6 +356,21 @@ impl ControllerSettings {
             hold_ticks: (compliance.hold_s * rate_hz).round() as u32,
         });
         let joint_range_rad = range_deg.to_radians();
+        let (clamp_rad, extra_m) = match &self.control.goal_clamp {
+            None => (joint_range_rad, 0.0),
+            Some(clamp) => {
+                let shortest_deg = 180.0 - limit_deg;
+                let angle_deg = clamp.angle_deg;
+                if !(angle_deg.is_finite() && angle_deg > 0.0 && angle_deg < shortest_deg) {
+                    return Err(out_of_range(
+                        "control.goal_clamp.angle_deg",
+                        angle_deg,
+                        format!("(0, {shortest_deg:.2}) deg, where the shorter cable still has a length"),
+                    ));
+                }
+                (angle_deg.to_radians(), clamp.extra_slack_mm * 1e-3)
+            }
+        };
         Ok(ControllerConfig {
             gait: Serpenoid {
                 amplitude_rad: amplitude_deg.to_radians(),
@@ -344,12 +387,12 @@ impl ControllerSettings {
             joint_range_rad,
             goal_range_m: CablePair {
                 left: (
-                    geometry.length_m(Side::Left, -joint_range_rad),
-                    geometry.length_m(Side::Left, joint_range_rad),
+                    geometry.length_m(Side::Left, -clamp_rad) + extra_m,
+                    geometry.length_m(Side::Left, clamp_rad) + extra_m,
                 ),
                 right: (
-                    geometry.length_m(Side::Right, joint_range_rad),
-                    geometry.length_m(Side::Right, -joint_range_rad),
+                    geometry.length_m(Side::Right, clamp_rad) + extra_m,
+                    geometry.length_m(Side::Right, -clamp_rad) + extra_m,
                 ),
             },
             rate_hz,
@@ -378,6 +421,30 @@ mod tests {
         };
         // 0.5 s at 20 Hz.
         assert_eq!(with_feedback.compile().unwrap().feedback.unwrap().hold_ticks, 10);
+    }
+
+    #[test]
+    fn a_goal_clamp_bounds_the_goals_at_its_angle_plus_its_slack() {
+        // The lab's clamp: +-90 deg, 3.651 mm longer. Hand values with 2 R = 65.6106 mm and
+        // atan(Lc/Lj) = 0.73300: L_right(90 deg) = 65.6106 cos(1.51840) = 3.4365 mm and
+        // L_right(-90 deg) = 65.6106 cos(-0.05240) = 65.5205 mm.
+        let settings = ControllerSettings {
+            control: Control { goal_clamp: Some(GoalClampSettings::default()), ..Control::default() },
+            ..ControllerSettings::default()
+        };
+        let config = settings.compile().unwrap();
+        let (shortest, longest) = config.goal_range_m.right;
+        assert!((shortest - (3.4365e-3 + 3.651e-3)).abs() < 1e-7, "{shortest}");
+        assert!((longest - (65.5205e-3 + 3.651e-3)).abs() < 1e-7, "{longest}");
+        assert_eq!(config.goal_range_m.left, config.goal_range_m.right, "the two cables mirror each other");
+        // At G = 1 the right cable's slack branch at alpha = -A asks for more than that: clamped.
+        let controller = crate::Controller::new(config);
+        let goals = controller.goals_m(&[-55f64.to_radians(); JOINT_COUNT], &[1.0; JOINT_COUNT]);
+        assert_eq!(goals[0].right, longest);
+        // Without a clamp, the bounds are the joint range's.
+        let plain = ControllerSettings::default().compile().unwrap();
+        let at_80 = plain.policy.geometry.length_m(Side::Right, -80f64.to_radians());
+        assert_eq!(plain.goal_range_m.right.1, at_80);
     }
 
     #[test]
@@ -449,6 +516,22 @@ mod tests {
                 "(0, 200) mm",
             ),
         ];
+        let clamp = |clamp: GoalClampSettings| ControllerSettings {
+            control: Control { goal_clamp: Some(clamp), ..Control::default() },
+            ..ControllerSettings::default()
+        };
+        let cases = cases.into_iter().chain([
+            (
+                clamp(GoalClampSettings { angle_deg: 97.0, ..GoalClampSettings::default() }),
+                "control.goal_clamp.angle_deg",
+                "(0, 96.00) deg",
+            ),
+            (
+                clamp(GoalClampSettings { extra_slack_mm: -1.0, ..GoalClampSettings::default() }),
+                "control.goal_clamp.extra_slack_mm",
+                "[0, 100] mm",
+            ),
+        ]);
         for (settings, expected_key, words) in cases {
             let error = error_of(settings);
             assert_eq!(error.key, expected_key);

@@ -35,6 +35,61 @@ pub struct TrialFile {
     pub aquamilr_version: String,
     /// The fully resolved scenario.
     pub scenario: Scenario,
+    /// How the bus fared, for a rehearsal on the simulated robot (`hardware virtual --sim
+    /// --out`); absent for `aquamilr run`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rehearsal: Option<RehearsalPart>,
+}
+
+/// What a rehearsal (`hardware virtual --sim --out DIR`) adds to trial.json: how its trial
+/// ended, the host stalls, and the bus's counts per servo.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RehearsalPart {
+    /// What ended the trial.
+    pub ended_by: RehearsalEnd,
+    /// Times the physics fell more than one control period behind the wall clock and caught
+    /// up in whole steps, until the trial ended.
+    pub host_stalls: HostStallCounts,
+    /// Per servo, sorted by ID, counted from power-up to when the file was written.
+    pub servos: Vec<ServoBusCounts>,
+}
+
+/// What ended a rehearsal's trial.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RehearsalEnd {
+    /// The trial rules decided it.
+    TrialRules,
+    /// Ctrl-C or SIGTERM came first: the trial ends at its last tick as a timeout.
+    Stopped,
+}
+
+/// Host stalls of a rehearsal.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct HostStallCounts {
+    /// How many.
+    pub count: u64,
+    /// The longest, s: how late the physics was when it ran again.
+    pub longest_s: f64,
+}
+
+/// One virtual servo's counts in a rehearsal.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ServoBusCounts {
+    /// The servo's ID.
+    pub id: u8,
+    /// Goal Position writes received.
+    pub goals_received: u64,
+    /// Those refused, as the servo would refuse them (docs/rehearsal.md).
+    pub goals_refused: u64,
+    /// The e-manual's name of the last refusal, if any.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub last_refusal: Option<String>,
+    /// Reads (read, sync read, bulk read) answered.
+    pub reads_answered: u64,
 }
 
 impl TrialFile {
@@ -52,6 +107,7 @@ impl TrialFile {
             steps: result.steps,
             aquamilr_version: env!("CARGO_PKG_VERSION").to_string(),
             scenario: scenario.scenario().clone(),
+            rehearsal: None,
         }
     }
 

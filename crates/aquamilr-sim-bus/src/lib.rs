@@ -13,11 +13,17 @@
 //! or tension, per `compliance.load_signal`) as Present Load. An overload in the simulation
 //! latches the Overload bit of Hardware Error Status.
 //!
-//! The physics steps inside the call of the last axis to reach a time, so the axes called
-//! before it in that bus step report the state one bus step old. Served in real time the step
-//! is a server turn (a few ms); on a manual clock follow each advance with a zero one
-//! ([`advance_settled`]). It is not a protocol implementation (that is `aquamilr-servo-bus`),
-//! not a physics engine (that is `aquamilr-sim`) and does no I/O.
+//! Two ways to run it. [`SimBridge`], for deterministic tests on a manual clock: the physics
+//! steps inside the call of the last axis to reach a time, so the axes called before it in that
+//! bus step report the state one bus step old; follow each advance with a zero one
+//! ([`advance_settled`]). [`LiveRobot`], for `hardware virtual --sim`: the physics runs on a
+//! thread of its own with the wall clock, each axis posts its command and copies the latest
+//! state (a reply never waits on the physics), and the run is a [`Rehearsal`], judged by the
+//! trial rules of `aquamilr run`, its host stalls counted. [`stored_settings`] is what the robot
+//! file says the servos' EEPROM holds, for them to power up with.
+//!
+//! It is not a protocol implementation (that is `aquamilr-servo-bus`), not a physics engine (that
+//! is `aquamilr-sim`) and does no I/O; the only clock it reads is the one [`LiveRobot`] is given.
 //!
 //! ```
 //! use aquamilr_control::dynamixel::RobotConfig;
@@ -39,7 +45,10 @@
 
 mod axis;
 mod error;
+mod live;
+mod power_up;
 mod pulleys;
+mod rehearsal;
 mod robot;
 
 use std::sync::{Arc, Mutex, PoisonError};
@@ -48,10 +57,13 @@ use aquamilr_control::dynamixel::{CableServo, RobotConfig, SERVO_COUNT};
 use aquamilr_servo_bus::{BusConfig, VirtualBus};
 use aquamilr_sim::Model;
 
-pub use axis::SimAxis;
+pub use axis::{RobotLink, SimAxis};
 pub use error::BridgeError;
+pub use live::{LiveLink, LiveRobot};
+pub use power_up::stored_settings;
 pub use pulleys::{cable_servos, present_ticks};
-pub use robot::{AxisCommand, AxisState, SharedRobot, SimSnapshot};
+pub use rehearsal::{HostStalls, Progress, Rehearsal, RehearsalRecord, TrialEnd};
+pub use robot::{AxisCommand, AxisState, Drives, SharedRobot, SimSnapshot, start_world_with};
 
 /// One simulated robot and the ten virtual axes that are its servos.
 #[derive(Clone, Debug)]
@@ -84,14 +96,15 @@ impl SimBridge {
     /// Puts the ten axes behind the robot file's IDs of `bus`.
     pub fn install(&self, bus: &mut VirtualBus) -> Result<(), BridgeError> {
         for (slot, &id) in self.ids.iter().enumerate() {
-            bus.set_axis_model(id, Box::new(SimAxis::new(Arc::clone(&self.shared), slot)))?;
+            let axis = SimAxis::new(Arc::clone(&self.shared), slot, self.servos[slot]);
+            bus.set_axis_model(id, Box::new(axis))?;
         }
         Ok(())
     }
 
     /// A bus of exactly the robot file's ten IDs, each axis installed.
     pub fn virtual_bus(&self) -> Result<VirtualBus, BridgeError> {
-        let mut bus = VirtualBus::new(&BusConfig { servo_ids: self.ids.to_vec() })?;
+        let mut bus = VirtualBus::new(&BusConfig::with_ids(self.ids.to_vec()))?;
         self.install(&mut bus)?;
         Ok(bus)
     }

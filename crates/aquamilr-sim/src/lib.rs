@@ -52,6 +52,6 @@ pub use model::{Model, segment_hull};
 pub use record::{BodyRecord, Discard, Outcome, Sink, TickRecord, TrialResult};
 pub use rules::{Moment, TrialRules};
 pub use scenario::Scenario;
-pub use trial::{SimRobot, Start, controller, place, run_trial, servo_reading, start_world};
+pub use trial::{Judge, SimRobot, Start, controller, place, run_trial, servo_reading, start_world};
 pub use valid::ValidScenario;
 pub use world::World;
