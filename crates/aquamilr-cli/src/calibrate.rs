@@ -2,10 +2,9 @@
 //! evaluation by evaluation and resumable; then best.json, history.csv, the objective figure
 //! and report.md.
 
-use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::sync::Mutex;
-use std::time::{Duration, Instant};
+use std::time::Instant;
 
 use anyhow::Context;
 use aquamilr_files::FolderLock;
@@ -13,10 +12,10 @@ use aquamilr_files::calibration_files::{CalibrationJournal, load_calibration};
 use aquamilr_report::calibration_outputs::write_outputs;
 use aquamilr_sweep::calibration::{EvaluationRecord, EvaluationSink, Stage, calibrate};
 use clap::Args;
-use indicatif::{ProgressBar, ProgressStyle};
 
 use crate::UsageError;
 use crate::counts;
+use crate::evaluation_progress::EvaluationProgress;
 use crate::sweep::default_jobs;
 
 /// Arguments of `aquamilr calibrate`.
@@ -38,36 +37,12 @@ pub struct CalibrateArgs {
     out: Option<PathBuf>,
 }
 
-/// The progress of the fit: a bar over the budget with the best objective so far on a
-/// terminal, a plain line every 10 s otherwise.
-struct Progress {
-    bar: Option<ProgressBar>,
-    state: Mutex<(usize, Instant)>,
-    budget: usize,
-    label: String,
-}
+/// The calibration's progress bar over its budget.
+struct Progress(EvaluationProgress);
 
 impl Progress {
     fn new(label: &str, budget: usize, done: usize, best: Option<f64>) -> Self {
-        let bar = std::io::stderr().is_terminal().then(|| {
-            let bar = ProgressBar::new(budget as u64);
-            bar.set_style(
-                ProgressStyle::with_template("{prefix} [{bar:30}] {pos}/{len} evaluations, {msg}, ETA {eta}")
-                    .expect("valid template")
-                    .progress_chars("=> "),
-            );
-            bar.set_prefix(label.to_string());
-            bar.set_position(done as u64);
-            bar.set_message(best.map_or("no evaluation yet".into(), |b| format!("best {b:.4}")));
-            bar.reset_eta();
-            bar
-        });
-        Self {
-            bar,
-            state: Mutex::new((done, Instant::now() - Duration::from_secs(10))),
-            budget,
-            label: label.into(),
-        }
+        Self(EvaluationProgress::new(label, budget, done, best))
     }
 
     fn finished(&self, record: &EvaluationRecord, best: &EvaluationRecord) {
@@ -76,31 +51,12 @@ impl Progress {
             best.objective.map_or("-".into(), |o| format!("{o:.4}")),
             best.evaluation
         );
-        let mut state = self.state.lock().expect("progress lock");
-        if record.stage == Stage::Fit {
-            state.0 += 1;
-        }
-        match &self.bar {
-            Some(bar) => {
-                bar.set_message(best_text);
-                bar.set_position(state.0 as u64);
-            }
-            None if state.1.elapsed() >= Duration::from_secs(10) || state.0 == self.budget => {
-                state.1 = Instant::now();
-                let stage = if record.stage == Stage::Fit { "" } else { " (held-out terms)" };
-                eprintln!(
-                    "{}: {}/{} evaluations{stage}, this one {}, {best_text}",
-                    self.label,
-                    state.0,
-                    self.budget,
-                    match (&record.rejected, record.objective) {
-                        (Some(_), _) => "refused (parameters outside what the scenario allows)".into(),
-                        (None, objective) => objective.map_or("-".into(), |o| format!("{o:.4}")),
-                    }
-                );
-            }
-            None => {}
-        }
+        let this = match (&record.rejected, record.objective) {
+            (Some(_), _) => "refused (parameters outside what the scenario allows)".into(),
+            (None, objective) => objective.map_or("-".into(), |o| format!("{o:.4}")),
+        };
+        let stage = if record.stage == Stage::Fit { "" } else { " (held-out terms)" };
+        self.0.finished(record.stage == Stage::Fit, &this, &best_text, stage);
     }
 }
 
@@ -136,7 +92,7 @@ pub fn run(args: CalibrateArgs) -> anyhow::Result<()> {
     let started = Instant::now();
     let run = calibrate(&calibration, args.budget, jobs, done, &sink)
         .with_context(|| format!("calibration {name}"))?;
-    if let Some(bar) = &sink.progress.bar {
+    if let Some(bar) = &sink.progress.0.bar {
         bar.finish();
     }
     write_outputs(&out, &calibration, &run).with_context(|| format!("writing {}", out.display()))?;

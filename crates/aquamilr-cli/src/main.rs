@@ -2,6 +2,7 @@
 
 mod calibrate;
 mod counts;
+mod evaluation_progress;
 mod hardware;
 mod keys;
 mod merge;
@@ -12,6 +13,7 @@ mod run;
 mod sense;
 mod slurm;
 mod sweep;
+mod tune;
 mod validate;
 mod view;
 
@@ -53,6 +55,8 @@ enum Command {
     Validate(validate::ValidateArgs),
     /// Write the replay pages of a trial folder, a sweep folder (index.html) or a robot log.
     View(view::ViewArgs),
+    /// Search the feedback controller's parameters on a family of lattices; judge the tuned one on held-out seeds.
+    Tune(tune::TuneArgs),
     /// Map where each joint's G was raised and score the map against the posts (ROC AUC, ...).
     Sense(sense::SenseArgs),
     /// List every scenario key (default, allowed values, doc); --markdown for docs/scenario-keys.md.
@@ -126,6 +130,7 @@ fn main() -> ExitCode {
         Command::Validate(args) => validate::run(args),
         Command::View(args) => view::run(args),
         Command::Sense(args) => sense::run(args),
+        Command::Tune(args) => tune::run(args),
         Command::Keys(args) => keys::run(args),
     };
     match outcome {

@@ -20,13 +20,10 @@ use crate::folder_lock::FolderLock;
 use crate::jsonl::JsonLines;
 use crate::run_file::RunFile;
 use crate::scenario_file::{load_scenario, read_json};
-use crate::sweep_files::{check_model, difference, folder_fingerprint};
-use crate::trial_output::{TrialFile, read_typed, write_atomically};
+use crate::search_folder::open_search_folder;
+use crate::trial_output::TrialFile;
 
-/// The journal of finished evaluations in a calibration folder.
-pub const JOURNAL: &str = "journal.jsonl";
-/// The calibration a folder belongs to.
-pub const DEFINITION: &str = "definition.json";
+pub use crate::search_folder::{DEFINITION, JOURNAL};
 /// The most robot trials one target's folder may hold: each is simulated again at every
 /// evaluation of the calibration, so 1000 trials make an evaluation of 1000 trials.
 pub const MAX_ROBOT_TRIALS: usize = 1000;
@@ -242,26 +239,9 @@ impl CalibrationJournal {
         folder: &FolderLock,
         calibration: &Calibration,
     ) -> Result<(Self, Vec<EvaluationRecord>), IoError> {
-        let dir = folder.dir();
         let wanted = CalibrationIdentity::of(calibration);
-        let definition_path = dir.join(DEFINITION);
-        if definition_path.exists() {
-            check_model(dir, &folder_fingerprint(dir)?)?;
-            let found: CalibrationIdentity = read_typed(&definition_path)?;
-            if found != wanted {
-                return Err(invalid(
-                    dir,
-                    format!(
-                        "this folder holds a different calibration ({}); results are never mixed: use another --out or delete the folder",
-                        difference(&found, &wanted)
-                    ),
-                ));
-            }
-        } else {
-            let text = serde_json::to_string_pretty(&wanted).expect("serializes") + "\n";
-            write_atomically(&definition_path, text.as_bytes())?;
-        }
-        let (lines, records) = JsonLines::open(&dir.join(JOURNAL))?;
+        let (lines, records) =
+            open_search_folder(folder, &wanted, "calibration", |message| invalid(folder.dir(), message))?;
         Ok((Self { lines }, records))
     }
 

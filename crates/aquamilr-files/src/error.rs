@@ -95,6 +95,15 @@ pub enum IoError {
         /// What is wrong.
         message: String,
     },
+    /// A tuning file, or a tuning folder that cannot be used (the file's key is in the
+    /// message).
+    #[error("{path}: {message}")]
+    Tuning {
+        /// The file or folder.
+        path: PathBuf,
+        /// What is wrong.
+        message: String,
+    },
     /// A file to read that is not a regular file (a FIFO, a device, a socket, a folder): refused
     /// before it is opened, so that reading it can neither block nor run without end.
     #[error("cannot read {path}: it is {kind}, not a regular file")]

@@ -30,11 +30,13 @@ pub mod folder_lock;
 pub mod jsonl;
 pub mod run_file;
 pub mod scenario_file;
+pub mod search_folder;
 pub mod slurm;
 pub mod sweep_files;
 pub mod sweep_manifest;
 pub mod trajectory;
 pub mod trial_output;
+pub mod tuning_files;
 
 pub use csv_table::CsvTable;
 pub use error::IoError;

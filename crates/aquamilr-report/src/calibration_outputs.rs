@@ -27,6 +27,14 @@ pub fn write_outputs(
         ("objective.png", png),
         ("report.md", report_markdown(calibration, run).into_bytes()),
     ];
+    write_files(dir, files)
+}
+
+/// Writes each of `files` (name, bytes) into `dir` atomically; returns their paths.
+pub(crate) fn write_files<const N: usize>(
+    dir: &Path,
+    files: [(&str, Vec<u8>); N],
+) -> Result<Vec<PathBuf>, ReportError> {
     let mut written = Vec::new();
     for (name, bytes) in files {
         let path = dir.join(name);

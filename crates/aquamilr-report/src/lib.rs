@@ -20,6 +20,7 @@ pub mod figures;
 pub mod paper_report;
 pub mod reproduction;
 pub mod trial_picture;
+pub mod tuning_outputs;
 
 pub use error::ReportError;
 pub use trial_picture::trial_svg;

@@ -30,7 +30,9 @@ pub mod kinematics;
 pub mod limits;
 pub mod record;
 pub mod runner;
+pub mod search;
 pub mod stats;
+pub mod tuning;
 
 pub use batch::{BatchTrial, run_batch};
 pub use definition::{Configuration, Plan, Shard, SweepDefinition, describe, trial_seed};

@@ -71,6 +71,18 @@ pub const CALIBRATION_TRIALS: CountLimit = CountLimit {
     why: "every evaluation runs them for every target configuration: 1000 trials of 7 configurations are about 4 minutes of a 2-core machine per evaluation",
 };
 
+/// Trials per lattice of a tuning, at every evaluation (`trials`) and for each controller
+/// judged (`held_out.trials`).
+pub const TUNING_TRIALS: CountLimit = CountLimit {
+    low: 1,
+    high: 1000,
+    why: "every evaluation runs them on every lattice of the family: 1000 trials of 20 lattices are about 10 minutes of a 2-core machine per evaluation",
+};
+
+/// Lattices of a tuning's family (`lattices`).
+pub const TUNING_LATTICES: CountLimit =
+    CountLimit { low: 1, high: 20, why: "each is a compiled model simulated at every evaluation" };
+
 /// Targets of a calibration (`targets`): each is a term of the objective and may add a
 /// configuration simulated at every evaluation.
 pub const CALIBRATION_TARGETS: CountLimit = CountLimit {

@@ -1,5 +1,6 @@
-//! The fit: CMA-ES (the `cmaes` crate) over the free parameters' unit cube, started from the
-//! base scenario's values, each candidate evaluated by [`evaluate`]. Deterministic: the
+//! The fit: CMA-ES over the free parameters' unit cube ([`crate::search`], shared with the
+//! controller's tuning), started from the base scenario's values, each candidate evaluated by
+//! [`evaluate`]. Deterministic: the
 //! optimizer's draws come from the calibration's seed and every candidate runs the same seeds,
 //! so the same file gives the same sequence of candidates. That makes it resumable: a journal
 //! of finished evaluations is replayed (the optimizer asks again for exactly the candidates it
@@ -9,14 +10,12 @@ use std::collections::BTreeMap;
 
 use aquamilr_keys::Key;
 
-use cmaes::{CMAESOptions, DVector, ObjectiveFunction};
-
 use super::definition::Calibration;
 use super::objective::{EvaluationRecord, Stage, evaluate};
 use crate::error::SweepError;
+use crate::search::{self, Evaluated, Problem, minimise};
 
-/// The optimizer's initial step, in units of each parameter's range.
-pub const INITIAL_STEP: f64 = 0.25;
+pub use crate::search::{INITIAL_STEP, reflect};
 
 /// Where finished evaluations go (the CLI journals them and moves its progress bar).
 pub trait EvaluationSink {
@@ -51,87 +50,46 @@ impl CalibrationRun {
 
 /// The index of the best of `records` (lowest objective, earliest of equals).
 pub fn best_of(records: &[EvaluationRecord]) -> usize {
-    let mut best = 0;
-    for (k, record) in records.iter().enumerate() {
-        if record.objective_or_infinite() < records[best].objective_or_infinite() {
-            best = k;
-        }
+    search::best_of(records)
+}
+
+impl Evaluated for EvaluationRecord {
+    type Point = BTreeMap<Key, f64>;
+
+    fn index(&self) -> usize {
+        self.evaluation
     }
-    best
+
+    fn point(&self) -> &BTreeMap<Key, f64> {
+        &self.parameters
+    }
+
+    fn objective_or_infinite(&self) -> f64 {
+        EvaluationRecord::objective_or_infinite(self)
+    }
 }
 
-/// A unit coordinate folded into [0, 1] by reflection at the ends: the optimizer searches an
-/// unbounded space and every point of it is a candidate inside the ranges.
-pub fn reflect(unit: f64) -> f64 {
-    let folded = unit.rem_euclid(2.0);
-    if folded > 1.0 { 2.0 - folded } else { folded }
-}
-
-struct Driver<'a, S: EvaluationSink> {
+/// The fit as a search problem: the free parameters at unit coordinates, evaluated on the
+/// fitted terms.
+struct Fit<'a, S: EvaluationSink> {
     calibration: &'a Calibration,
-    pool: rayon::ThreadPool,
-    budget: usize,
-    known: Vec<EvaluationRecord>,
-    fit: Vec<EvaluationRecord>,
+    pool: &'a rayon::ThreadPool,
     sink: &'a S,
-    failure: Option<SweepError>,
-    exhausted: bool,
 }
 
-impl<S: EvaluationSink> Driver<'_, S> {
-    /// The objective at `parameters` (NaN, which stops the optimizer, once the budget is used
-    /// or something failed).
-    fn objective_at(&mut self, parameters: BTreeMap<Key, f64>) -> f64 {
-        let index = self.fit.len();
-        if self.failure.is_some() {
-            return f64::NAN;
-        }
-        if index >= self.budget {
-            self.exhausted = true;
-            return f64::NAN;
-        }
-        let record = match self.known.get(index) {
-            Some(known) if known.parameters == parameters => known.clone(),
-            Some(known) => {
-                self.failure = Some(SweepError::Definition {
-                    field: "journal".into(),
-                    message: format!(
-                        "evaluation {index} was journalled at {:?}, but the optimizer now asks for {parameters:?}: the journal is not this calibration's",
-                        known.parameters
-                    ),
-                });
-                return f64::NAN;
-            }
-            None => match evaluate(self.calibration, &parameters, Stage::Fit, index, &self.pool) {
-                Ok(record) => {
-                    let best = best_of(&self.fit);
-                    let best = match self.fit.get(best) {
-                        Some(b) if b.objective_or_infinite() <= record.objective_or_infinite() => b,
-                        _ => &record,
-                    };
-                    if let Err(message) = self.sink.finished(&record, best) {
-                        self.failure = Some(SweepError::Sink(message));
-                        return f64::NAN;
-                    }
-                    record
-                }
-                Err(error) => {
-                    self.failure = Some(error);
-                    return f64::NAN;
-                }
-            },
-        };
-        let value = record.objective_or_infinite();
-        self.fit.push(record);
-        value
+impl<S: EvaluationSink> Problem for Fit<'_, S> {
+    type Record = EvaluationRecord;
+
+    fn point_at(&self, units: &[f64]) -> BTreeMap<Key, f64> {
+        self.calibration.parameters_at(units)
     }
-}
 
-impl<S: EvaluationSink> ObjectiveFunction for &mut Driver<'_, S> {
-    fn evaluate(&mut self, point: &DVector<f64>) -> f64 {
-        let units: Vec<f64> = point.iter().map(|&u| reflect(u)).collect();
-        let parameters = self.calibration.parameters_at(&units);
-        self.objective_at(parameters)
+    fn evaluate(&self, point: &BTreeMap<Key, f64>, index: usize) -> Result<EvaluationRecord, SweepError> {
+        evaluate(self.calibration, point, Stage::Fit, index, self.pool)
+    }
+
+    fn finished(&self, record: &EvaluationRecord, best: &EvaluationRecord) -> Result<(), String> {
+        self.sink.finished(record, best)
     }
 }
 
@@ -147,45 +105,18 @@ pub fn calibrate(
 ) -> Result<CalibrationRun, SweepError> {
     crate::limits::CALIBRATION_BUDGET.check("--budget", budget as u64)?;
     let pool = crate::runner::thread_pool(jobs)?;
-    let (mut known, held_known): (Vec<EvaluationRecord>, Vec<EvaluationRecord>) =
+    let (known, held_known): (Vec<EvaluationRecord>, Vec<EvaluationRecord>) =
         journal.into_iter().partition(|r| r.stage == Stage::Fit);
-    known.sort_by_key(|r| r.evaluation);
-    known.dedup_by_key(|r| r.evaluation);
-    if let Some((k, _)) = known.iter().enumerate().find(|(k, r)| r.evaluation != *k) {
-        return Err(SweepError::Definition {
-            field: "journal".into(),
-            message: format!("evaluation {k} is missing while later ones are journalled"),
-        });
-    }
-    let mut driver =
-        Driver { calibration, pool, budget, known, fit: Vec::new(), sink, failure: None, exhausted: false };
-    driver.objective_at(calibration.start());
     let start_units: Vec<f64> = calibration.free.iter().map(|p| p.unit_of(p.start)).collect();
-    let mut stopped = String::new();
-    if driver.failure.is_none() && !driver.exhausted {
-        let mut optimizer = CMAESOptions::new(start_units, INITIAL_STEP)
-            .seed(calibration.definition.seed)
-            .build(&mut driver)
-            .map_err(|e| SweepError::Definition {
-                field: "free".into(),
-                message: format!("the optimizer refuses: {e:?}"),
-            })?;
-        let termination = loop {
-            if let Some(termination) = optimizer.next() {
-                break termination;
-            }
-        };
-        stopped = termination.reasons.iter().map(|r| r.to_string()).collect::<Vec<_>>().join(", ");
-    }
-    if let Some(failure) = driver.failure.take() {
-        return Err(failure);
-    }
-    let stopped = if driver.exhausted || driver.fit.len() >= budget {
+    let problem = Fit { calibration, pool: &pool, sink };
+    let search =
+        minimise(&problem, calibration.start(), start_units, calibration.definition.seed, budget, known)?;
+    let stopped = if search.exhausted {
         format!("the budget of {budget} evaluations was used")
     } else {
-        format!("CMA-ES stopped after {} evaluations: {stopped}", driver.fit.len())
+        format!("CMA-ES stopped after {} evaluations: {}", search.records.len(), search.reasons)
     };
-    let fit = driver.fit;
+    let fit = search.records;
     let best = best_of(&fit);
     let mut held_out: Vec<EvaluationRecord> = Vec::new();
     if calibration.terms.iter().any(|t| t.held_out) {
@@ -198,7 +129,7 @@ pub fn calibrate(
             let record = match held_known.iter().find(|r| &r.parameters == parameters) {
                 Some(known) => known.clone(),
                 None => {
-                    let record = evaluate(calibration, parameters, Stage::HeldOut, index, &driver.pool)?;
+                    let record = evaluate(calibration, parameters, Stage::HeldOut, index, &pool)?;
                     sink.finished(&record, &fit[best]).map_err(SweepError::Sink)?;
                     record
                 }
@@ -207,19 +138,4 @@ pub fn calibrate(
         }
     }
     Ok(CalibrationRun { fit, held_out, best, stopped })
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn reflection_folds_every_point_into_the_unit_interval() {
-        assert_eq!(reflect(0.25), 0.25);
-        assert_eq!(reflect(1.25), 0.75);
-        assert_eq!(reflect(-0.25), 0.25);
-        assert_eq!(reflect(2.5), 0.5);
-        assert_eq!(reflect(-1.5), 0.5);
-        assert_eq!(reflect(1.0), 1.0);
-    }
 }
