@@ -139,8 +139,20 @@ fn a_held_physics_neither_delays_a_reply_nor_loses_time() {
     assert!((progress.stalls.longest_s - 0.395).abs() < 0.006, "{progress:?}");
     bus.advance(0.0);
     assert!(present(&bus, 5) > before + 300, "the pulley went after the goal written while held");
-    // The physics looks at the stop request between steps: let its clock run on.
-    clock.set(|shared| shared.now_s += 1.0);
+    // The physics looks at the stop request between steps, so its clock must run on while it
+    // stops (a clock that stood still would keep it asleep in its next step's wait).
+    let stopped = Arc::new(std::sync::atomic::AtomicBool::new(false));
+    let ticker = {
+        let (clock, stopped) = (clock.clone(), Arc::clone(&stopped));
+        std::thread::spawn(move || {
+            while !stopped.load(std::sync::atomic::Ordering::Acquire) {
+                clock.set(|shared| shared.now_s += 0.005);
+                std::thread::sleep(Duration::from_millis(1));
+            }
+        })
+    };
     let record = live.stop().unwrap().expect("the trial started");
+    stopped.store(true, std::sync::atomic::Ordering::Release);
+    ticker.join().unwrap();
     assert_eq!(record.stalls.count, 1);
 }
