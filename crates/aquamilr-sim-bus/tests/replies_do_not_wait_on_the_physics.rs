@@ -22,15 +22,17 @@ use aquamilr_servo_bus::{
 use aquamilr_sim::{Model, Scenario};
 use aquamilr_sim_bus::{LiveRobot, stored_settings};
 
-/// The test's time, and whether the physics may wake.
+/// The test's time, whether the physics may wake, and whether the test is done with the clock.
 #[derive(Default)]
 struct Shared {
     now_s: f64,
     held: bool,
+    done: bool,
 }
 
 /// A clock the test moves; `sleep_until` returns once the time is reached and the physics is
-/// not held.
+/// not held, and at once when the test is done with it (a wall clock always reaches the next
+/// step: the physics looks at a stop request between steps).
 #[derive(Clone, Default)]
 struct TestClock(Arc<(Mutex<Shared>, Condvar)>);
 
@@ -50,7 +52,7 @@ impl Clock for TestClock {
     fn sleep_until(&mut self, t_s: f64) {
         let (shared, changed) = &*self.0;
         let mut state = shared.lock().unwrap();
-        while state.held || state.now_s < t_s {
+        while !state.done && (state.held || state.now_s < t_s) {
             state = changed.wait_timeout(state, Duration::from_millis(50)).unwrap().0;
         }
     }
@@ -139,8 +141,10 @@ fn a_held_physics_neither_delays_a_reply_nor_loses_time() {
     assert!((progress.stalls.longest_s - 0.395).abs() < 0.006, "{progress:?}");
     bus.advance(0.0);
     assert!(present(&bus, 5) > before + 300, "the pulley went after the goal written while held");
-    // The physics looks at the stop request between steps: let its clock run on.
-    clock.set(|shared| shared.now_s += 1.0);
+    // The physics looks at the stop request between steps: its sleeps end, at the same time.
+    // (Moving the clock on instead raced the stop: a physics that woke first stepped to the new
+    // time and slept again, for a step this clock never reached.)
+    clock.set(|shared| shared.done = true);
     let record = live.stop().unwrap().expect("the trial started");
     assert_eq!(record.stalls.count, 1);
 }
