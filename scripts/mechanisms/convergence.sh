@@ -5,6 +5,8 @@
 # any overlay (scenarios/calibrated.json for the calibrated model), or `default` (no overlay).
 #
 # usage: scripts/mechanisms/convergence.sh NAME... [-- extra arguments for the bench]
+#   SUFFIX=_fine scripts/mechanisms/convergence.sh slack5 -- --set sim.dt_s=0.00125
+#   (the comparison from a finer step, written to NAME_fine.md)
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 names=(); extra=()
@@ -36,9 +38,10 @@ PY
 )
   label=$(basename "$overlay" .json)
   [ "$name" = default ] && label=default
+  label=$label${SUFFIX:-}
   out=results/mechanisms/convergence/$label.md
   { echo "# Convergence, $label: $(tr -d '\n ' < "$overlay")"; echo;
-    echo "\`scripts/mechanisms/convergence.sh $name\` ($(date -u +%Y-%m-%d), $(git rev-parse --short HEAD))"; echo;
+    echo "\`${SUFFIX:+SUFFIX=$SUFFIX }scripts/mechanisms/convergence.sh $name${extra[*]:+ -- ${extra[*]}}\` ($(date -u +%Y-%m-%d), $(git rev-parse --short HEAD))"; echo;
     nice -n 10 benches/convergence.sh "${sets[@]}" "${extra[@]}"; } > "$out.partial"
   mv "$out.partial" "$out"
   tail -2 "$out"
