@@ -10,7 +10,7 @@ use aquamilr_sim::{Scenario, ValidScenario};
 use serde::{Deserialize, Serialize};
 
 use crate::error::IoError;
-use crate::trial_output::read_typed;
+use crate::trial_output::{read_typed, validate_stored};
 
 /// Whether the servos were driven.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -213,10 +213,7 @@ impl RunFile {
 
     /// Its scenario, checked again.
     pub fn valid_scenario(&self, path: &Path) -> Result<ValidScenario, IoError> {
-        self.scenario
-            .clone()
-            .validate()
-            .map_err(|reason| IoError::Scenario { path: path.to_path_buf(), reason })
+        validate_stored(&self.scenario, path)
     }
 }
 

@@ -125,11 +125,14 @@ impl TrialFile {
 
     /// Its scenario, checked again (a file may have been edited or made by another version).
     pub fn valid_scenario(&self, path: &Path) -> Result<ValidScenario, IoError> {
-        self.scenario
-            .clone()
-            .validate()
-            .map_err(|reason| IoError::Scenario { path: path.to_path_buf(), reason })
+        validate_stored(&self.scenario, path)
     }
+}
+
+/// A scenario stored in the file at `path` (trial.json, run.json), checked again: the file may
+/// have been edited or made by another version.
+pub(crate) fn validate_stored(scenario: &Scenario, path: &Path) -> Result<ValidScenario, IoError> {
+    scenario.clone().validate().map_err(|reason| IoError::Scenario { path: path.to_path_buf(), reason })
 }
 
 /// Reads the JSON file at `path` into `T`, naming the dotted field of any problem (and the
