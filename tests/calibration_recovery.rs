@@ -87,3 +87,49 @@ fn hardware_logs_with_a_head_track_recover_the_axial_drag() {
         "{report}"
     );
 }
+
+/// A channel two post fences wide (0.45 m between the fences' centres, posts 0.115 m apart
+/// along each), 6 m long, at 0.1 Hz for 40 s: the body fits only roughly along the channel, its
+/// wave rubs the fences, and the start's place along the channel does not matter. Trials end as
+/// timeouts (or a jam), and how far the body gets is set by the hull-post friction: in 6 trials a
+/// friction, 0.43 m at 0.1 and 0.22 m at 0.65 (20 s trials).
+fn channel() -> serde_json::Value {
+    let width = 0.45;
+    let posts: Vec<[f64; 2]> =
+        (0..53).flat_map(|i| [0.0, width].map(|y| [(0.115 * i as f64 * 1e4).round() / 1e4, y])).collect();
+    json!({
+        "name": "channel",
+        "gait": {"temporal_freq_hz": 0.1},
+        "lattice": {"layout": "list", "posts": posts, "region_m": [6.0, width]},
+        "trial": {"max_time_s": 40, "start_margin_m": width / 2.0 - 0.05}
+    })
+}
+
+/// Post friction, the free parameter the mechanism study (issue 18) found moving claims 1, 2, 4,
+/// 9 and 10, comes back from synthetic trials at 0.45 (default 0.3) to within 0.1. Unlike open
+/// water, trials among posts depend on their start, and the calibration's 24 starts are not the
+/// robot's: the calibration seeds 7, 8 and 9 gave 0.39, 0.43 and 0.48, so 0.1 is that spread
+/// with a margin. Below 0.2 friction is weakly identifiable in this channel (synthetic trials at
+/// 0.2 came back at 0.12, the objective flat from 0.1 to 0.22): the fences then barely slow the
+/// body.
+#[test]
+fn known_post_friction_comes_back_from_synthetic_trials_in_a_channel_of_posts() {
+    let dir = tempfile::tempdir().unwrap();
+    write(dir.path(), "channel.json", &channel());
+    robot_trials(dir.path(), "channel.json", 24, &["lattice.friction=0.45"]);
+    write(
+        dir.path(),
+        "calibration.json",
+        &json!({
+            "name": "friction", "base": "channel.json", "seed": 7, "trials": 24,
+            "free": {"lattice.friction": [0.1, 0.65]},
+            "targets": [{"kind": "trials", "path": "robot"}]
+        }),
+    );
+    let output = aquamilr(&["calibrate", "calibration.json", "--budget", "40", "--out", "out"], dir.path());
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    let best: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("out/best.json")).unwrap()).unwrap();
+    let friction = best["lattice"]["friction"].as_f64().unwrap();
+    assert!((friction - 0.45).abs() < 0.1, "post friction {friction}, known 0.45");
+}
