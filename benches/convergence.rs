@@ -1,7 +1,8 @@
 //! Time-step convergence of the paper's experiments: each case below runs its sweep's own trial
 //! seeds at the default step and at the step divided by `--factor` (default 4), and the table
 //! says whether the outcome counts agree within their Wilson 95 % intervals and the mean load
-//! reading within 10 %. Run it with `benches/convergence.sh` (or
+//! reading within 10 %, with the exact McNemar p of each outcome share, trial by trial (a small p
+//! says the step moved the outcomes; the interval rule alone also flags chance). Run it with `benches/convergence.sh` (or
 //! `cargo bench -p aquamilr-cli --bench convergence -- [--trials N] [--factor F] [--jobs N]`).
 
 use std::path::Path;
@@ -52,10 +53,10 @@ fn main() {
     let sweeps = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/sweeps");
     let pool = rayon::ThreadPoolBuilder::new().num_threads(jobs).build().expect("worker threads start");
     println!(
-        "| case | dt (ms) | traversed | jammed | motor failures | timeouts | mean speed (m/s) | mean load | ticks >= {LOADED_FRACTION} T | outcomes agree | load within {:.0} % or {LOAD_FLOOR} |",
+        "| case | dt (ms) | traversed | jammed | motor failures | timeouts | mean speed (m/s) | mean load | ticks >= {LOADED_FRACTION} T | outcomes agree | paired p (traversed, events) | load within {:.0} % or {LOAD_FLOOR} |",
         LOAD_TOLERANCE * 100.0
     );
-    println!("|---|---|---|---|---|---|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|---|");
     let mut all = true;
     for (label, file, pick) in CASES {
         if only.as_ref().is_some_and(|o| !label.contains(o.as_str())) {
@@ -88,9 +89,11 @@ fn main() {
         for (ensemble, verdicts) in [(&comparison.coarse, true), (&comparison.fine, false)] {
             let [traversed, jammed, failed, timeout] = ensemble.counts();
             let n = ensemble.n();
-            let (agree_cell, load_cell) = if verdicts {
+            let (agree_cell, paired_cell, load_cell) = if verdicts {
+                let (p_traversed, p_events) = comparison.paired_p_values();
                 (
                     if agree { "yes".to_string() } else { "**no**".to_string() },
+                    format!("{p_traversed:.2}, {p_events:.2}"),
                     format!(
                         "{} ({:+.4})",
                         if load_ok { "yes" } else { "**no**" },
@@ -98,10 +101,10 @@ fn main() {
                     ),
                 )
             } else {
-                (String::new(), String::new())
+                (String::new(), String::new(), String::new())
             };
             println!(
-                "| {} | {} | {traversed}/{n} | {jammed} | {failed} | {timeout} | {:.4} | {:.3} | {:.1} % | {agree_cell} | {load_cell} |",
+                "| {} | {} | {traversed}/{n} | {jammed} | {failed} | {timeout} | {:.4} | {:.3} | {:.1} % | {agree_cell} | {paired_cell} | {load_cell} |",
                 if verdicts { label } else { "" },
                 ensemble.dt_s * 1e3,
                 ensemble.mean_speed_m_s(),

@@ -20,22 +20,7 @@ for name in "${names[@]}"; do
   if [ "$name" = default ]; then overlay=$(mktemp --suffix=.json); echo '{}' > "$overlay"; fi
   [ -f "$overlay" ] || overlay=scenarios/mechanisms/$name.json
   [ -f "$overlay" ] || { echo "no overlay $name" >&2; exit 2; }
-  mapfile -t sets < <(python3 - "$overlay" <<'PY'
-import json, sys
-def leaves(value, prefix=''):
-    for key, inner in value.items():
-        if not prefix and key in ('name', 'description'):
-            continue
-        path = f'{prefix}.{key}' if prefix else key
-        if isinstance(inner, dict):
-            yield from leaves(inner, path)
-        else:
-            yield path, inner
-for key, value in leaves(json.load(open(sys.argv[1]))):
-    print('--set')
-    print(f'{key}={json.dumps(value)}')
-PY
-)
+  mapfile -t sets < <(python3 scripts/mechanisms/overlay_keys.py "$overlay")
   label=$(basename "$overlay" .json)
   [ "$name" = default ] && label=default
   label=$label${SUFFIX:-}

@@ -10,7 +10,7 @@ use aquamilr_sim::{Model, Outcome, Sink, TickRecord, ValidScenario, run_trial};
 use rayon::prelude::*;
 
 use crate::error::SweepError;
-use crate::stats::{Z_95, wilson_interval};
+use crate::stats::{Z_95, mcnemar_exact, wilson_interval};
 
 /// Shaft torque, as a fraction of stall torque, above which a tick counts as loaded (the
 /// feedback controller's first threshold in the paper).
@@ -211,6 +211,27 @@ impl Comparison {
         let (coarse, fine) = (self.coarse.counts(), self.fine.counts());
         let (n, m) = (self.coarse.n(), self.fine.n());
         shares_agree(coarse[0], n, fine[0], m) && shares_agree(coarse[1] + coarse[2], n, fine[1] + fine[2], m)
+    }
+
+    /// The exact McNemar p-values of the share traversed and of the share of events (jams and
+    /// motor failures), trial by trial on the same seeds at the two steps. The interval rule of
+    /// [`Self::outcomes_agree`] flags chance differences often: chaotic trials that touch posts
+    /// end independently of the step, and then about one case in five is flagged with nothing
+    /// behind it (results/mechanisms/convergence/ladder/). A small p says the step moved the
+    /// outcomes, not the sample.
+    pub fn paired_p_values(&self) -> (f64, f64) {
+        let test = |counts: &dyn Fn(Outcome) -> bool| {
+            let (mut b, mut c) = (0, 0);
+            for (coarse, fine) in self.coarse.trials.iter().zip(&self.fine.trials) {
+                match (counts(coarse.outcome), counts(fine.outcome)) {
+                    (true, false) => b += 1,
+                    (false, true) => c += 1,
+                    _ => {}
+                }
+            }
+            mcnemar_exact(b, c)
+        };
+        (test(&|o| o == Outcome::Traversed), test(&|o| matches!(o, Outcome::Jammed | Outcome::MotorFailure)))
     }
 
     /// Whether the mean load reading moved by at most [`LOAD_TOLERANCE`] of the larger, or

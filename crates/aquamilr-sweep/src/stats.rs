@@ -1,5 +1,6 @@
 //! Statistics of trial outcomes: the Wilson score interval of a success rate, Kaplan-Meier
-//! survival against distance with Greenwood's band, and the moments of a sample.
+//! survival against distance with Greenwood's band, the exact McNemar test of paired outcomes,
+//! and the moments of a sample.
 
 /// z of a two-sided 95 % normal interval.
 pub const Z_95: f64 = 1.959_963_984_540_054;
@@ -124,9 +125,43 @@ pub fn median(values: &[f64]) -> f64 {
     if sorted.len() % 2 == 0 { (sorted[middle - 1] + sorted[middle]) / 2.0 } else { sorted[middle] }
 }
 
+/// The exact McNemar test, two-sided: the p-value that paired trials (the same seed under two
+/// settings) changed one way in `b` pairs and the other way in `c` by chance alone, each
+/// discordant pair as likely either way (a binomial of `b + c` at 1/2). Pairs that end the same
+/// way at both settings carry no information and are not counted.
+pub fn mcnemar_exact(b: usize, c: usize) -> f64 {
+    let n = b + c;
+    if n == 0 {
+        return 1.0;
+    }
+    // C(n, i) / 2^n summed for i <= min(b, c), in logarithms so that large n does not overflow.
+    let mut log_term = -(n as f64) * std::f64::consts::LN_2;
+    let mut tail = 0.0;
+    for i in 0..=b.min(c) {
+        tail += log_term.exp();
+        log_term += ((n - i) as f64).ln() - ((i + 1) as f64).ln();
+    }
+    (2.0 * tail).min(1.0)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn mcnemar_exact_is_the_binomial_tail() {
+        // 5 discordant pairs, all one way: 2 / 2^5.
+        assert!((mcnemar_exact(5, 0) - 2.0 / 32.0).abs() < 1e-15);
+        assert_eq!(mcnemar_exact(0, 5), mcnemar_exact(5, 0));
+        // 1 against 9: 2 (1 + 10) / 1024.
+        assert!((mcnemar_exact(1, 9) - 22.0 / 1024.0).abs() < 1e-15);
+        // As many each way, or none: no evidence at all.
+        assert_eq!(mcnemar_exact(4, 4), 1.0);
+        assert_eq!(mcnemar_exact(0, 0), 1.0);
+        // Large counts stay finite: 600 against 400 is far beyond chance.
+        let p = mcnemar_exact(600, 400);
+        assert!(p > 0.0 && p < 1e-9, "{p}");
+    }
 
     #[test]
     fn wilson_matches_hand_computed_values() {
