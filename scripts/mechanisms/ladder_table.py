@@ -205,6 +205,11 @@ def main():
                 p_values[(key, 'events')] = mcnemar_exact(pairs[key], lambda o: o in ('jammed', 'motor_failure'))
             print_smallest(p_values, 'The exact McNemar test of each share (traversed; jams and motor failures), trial by '
                            f'trial on the same seeds, {step_name(coarse)} against {step_name(quarter)}')
+            everything = [pair for key in keys for pair in pairs[key]]
+            lost = sum(1 for x, y in everything if x == 'traversed' and y != 'traversed')
+            gained = sum(1 for x, y in everything if y == 'traversed' and x != 'traversed')
+            print(f'\nAll configurations pooled: {lost} trials traverse at {step_name(coarse)} only and {gained} at '
+                  f'{step_name(quarter)} only (exact McNemar p = {mcnemar_exact(everything, lambda o: o == "traversed"):.2g}).')
             same = sum(x == y for key in keys for x, y in pairs[key])
             total = sum(len(pairs[key]) for key in keys)
             print(f'\n{same} of {total} trials end the same way at both steps.')
