@@ -2,7 +2,8 @@
 //! seeds at the default step and at the step divided by `--factor` (default 4), and the table
 //! says whether the outcome counts agree within their Wilson 95 % intervals and the mean load
 //! reading within 10 %, with the exact McNemar p of each outcome share, trial by trial (a small p
-//! says the step moved the outcomes; the interval rule alone also flags chance). Run it with `benches/convergence.sh` (or
+//! says the step moved the outcomes; the interval rule alone also flags chance). Run it with
+//! `benches/convergence.sh` (or
 //! `cargo bench -p aquamilr-cli --bench convergence -- [--trials N] [--factor F] [--jobs N]`).
 
 use std::path::Path;

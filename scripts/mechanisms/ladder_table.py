@@ -37,17 +37,6 @@ def shares_agree(a, n, b, m):
     return inside(a, n, wilson(b, m)) and inside(b, m, wilson(a, n))
 
 
-def fisher_two_sided(a, n, b, m):
-    """Fisher's exact test of a of n against b of m (two-sided: every table at most as likely)."""
-    total = a + b
-    def probability(k):
-        if k < max(0, total - m) or k > min(n, total):
-            return 0.0
-        return math.comb(n, k) * math.comb(m, total - k) / math.comb(n + m, total)
-    observed = probability(a)
-    return min(1.0, sum(probability(k) for k in range(0, min(n, total) + 1) if probability(k) <= observed * (1 + 1e-9)))
-
-
 def holm(p_values):
     """Holm's step-down adjustment of p_values (a dict), the family-wise error controlled."""
     ordered = sorted(p_values.items(), key=lambda item: item[1])
@@ -56,34 +45,6 @@ def holm(p_values):
         running = max(running, min(1.0, (len(ordered) - rank) * p))
         adjusted[key] = running
     return adjusted
-
-
-def chance_flags(rows_a, rows_b, draws=4000, seed=1):
-    """How many configurations the interval rule flags, on average, when both steps are the
-    same distribution (each configuration's outcome shares pooled over the two steps) and
-    their trials independent draws of it: what the rule gives on noise alone."""
-    rng = random.Random(seed)
-    expected = 0.0
-    for a, b in zip(rows_a, rows_b):
-        n, m = int(a['trials']), int(b['trials'])
-        kinds = ['traversed', 'jammed', 'motor_failure', 'timeout']
-        pooled = [(int(a[k]) + int(b[k])) / (n + m) for k in kinds]
-        flagged = 0
-        for _ in range(draws):
-            x = [0, 0, 0, 0]
-            y = [0, 0, 0, 0]
-            for counts, size in ((x, n), (y, m)):
-                for _ in range(size):
-                    u, acc = rng.random(), 0.0
-                    for i, share in enumerate(pooled):
-                        acc += share
-                        if u < acc or i == 3:
-                            counts[i] += 1
-                            break
-            ok = shares_agree(x[0], n, y[0], m) and shares_agree(x[1] + x[2], n, y[1] + y[2], m)
-            flagged += not ok
-        expected += flagged / draws
-    return expected
 
 
 def read_trials(csv_file):
@@ -196,42 +157,28 @@ def main():
         keys = list(tables[coarse])
         trial_files = {dt: path.with_name(path.stem + '_trials.csv') for dt, path in steps}
         coarse_trials, quarter_trials = read_trials(trial_files[coarse]), read_trials(trial_files[quarter])
-        if coarse_trials and quarter_trials:
-            pairs = {key: [(coarse_trials[key][t], quarter_trials[key][t]) for t in sorted(coarse_trials[key])]
-                     for key in keys}
-            p_values = {}
-            for key in keys:
-                p_values[(key, 'traversed')] = mcnemar_exact(pairs[key], lambda o: o == 'traversed')
-                p_values[(key, 'events')] = mcnemar_exact(pairs[key], lambda o: o in ('jammed', 'motor_failure'))
-            print_smallest(p_values, 'The exact McNemar test of each share (traversed; jams and motor failures), trial by '
-                           f'trial on the same seeds, {step_name(coarse)} against {step_name(quarter)}')
-            everything = [pair for key in keys for pair in pairs[key]]
-            lost = sum(1 for x, y in everything if x == 'traversed' and y != 'traversed')
-            gained = sum(1 for x, y in everything if y == 'traversed' and x != 'traversed')
-            print(f'\nAll configurations pooled: {lost} trials traverse at {step_name(coarse)} only and {gained} at '
-                  f'{step_name(quarter)} only (exact McNemar p = {mcnemar_exact(everything, lambda o: o == "traversed"):.2g}).')
-            same = sum(x == y for key in keys for x, y in pairs[key])
-            total = sum(len(pairs[key]) for key in keys)
-            print(f'\n{same} of {total} trials end the same way at both steps.')
-            expected = swapped_flags(pairs)
-            expected30 = swapped_flags({key: value[:30] for key, value in pairs.items()})
-            print(f'\nThe interval rule flags {expected:.1f} of {len(keys)} configurations on average when the step does not matter '
-                  f'(each trial\'s two outcomes swapped at random, 2000 draws), and {expected30:.1f} on the first 30 trials.')
-            print(f'\n{disagree} of {len(tables[coarse])} configurations disagree at {step_name(coarse)} against {step_name(quarter)} '
-                  f'on all the trials, {disagree30} on the first 30.')
-            return
+        if not (coarse_trials and quarter_trials):
+            sys.exit(f'no dt_<dt>_trials.csv for {step_name(coarse)} and {step_name(quarter)}: run dt_ladder.sh again')
+        pairs = {key: [(coarse_trials[key][t], quarter_trials[key][t]) for t in sorted(coarse_trials[key])]
+                 for key in keys}
         p_values = {}
         for key in keys:
-            x, y = tables[coarse][key], tables[quarter][key]
-            n, m = int(x['trials']), int(y['trials'])
-            p_values[(key, 'traversed')] = fisher_two_sided(int(x['traversed']), n, int(y['traversed']), m)
-            p_values[(key, 'events')] = fisher_two_sided(
-                int(x['jammed']) + int(x['motor_failure']), n, int(y['jammed']) + int(y['motor_failure']), m)
-        print_smallest(p_values, 'Fisher\'s exact test of each share (traversed; jams and motor failures), '
-                       f'{step_name(coarse)} against {step_name(quarter)}')
-        expected = chance_flags([tables[coarse][k] for k in keys], [tables[quarter][k] for k in keys])
-        print(f'\nThe interval rule flags {expected:.1f} of {len(keys)} configurations on average when the two steps '
-              f'are one distribution and their trials independent draws of it (pooled shares, 4000 draws).')
+            p_values[(key, 'traversed')] = mcnemar_exact(pairs[key], lambda o: o == 'traversed')
+            p_values[(key, 'events')] = mcnemar_exact(pairs[key], lambda o: o in ('jammed', 'motor_failure'))
+        print_smallest(p_values, 'The exact McNemar test of each share (traversed; jams and motor failures), trial by '
+                       f'trial on the same seeds, {step_name(coarse)} against {step_name(quarter)}')
+        everything = [pair for key in keys for pair in pairs[key]]
+        lost = sum(1 for x, y in everything if x == 'traversed' and y != 'traversed')
+        gained = sum(1 for x, y in everything if y == 'traversed' and x != 'traversed')
+        print(f'\nAll configurations pooled: {lost} trials traverse at {step_name(coarse)} only and {gained} at '
+              f'{step_name(quarter)} only (exact McNemar p = {mcnemar_exact(everything, lambda o: o == "traversed"):.2g}).')
+        same = sum(x == y for key in keys for x, y in pairs[key])
+        total = sum(len(pairs[key]) for key in keys)
+        print(f'\n{same} of {total} trials end the same way at both steps.')
+        expected = swapped_flags(pairs)
+        expected30 = swapped_flags({key: value[:30] for key, value in pairs.items()})
+        print(f'\nThe interval rule flags {expected:.1f} of {len(keys)} configurations on average when the step does not matter '
+              f'(each trial\'s two outcomes swapped at random, 2000 draws), and {expected30:.1f} on the first 30 trials.')
         print(f'\n{disagree} of {len(tables[coarse])} configurations disagree at {step_name(coarse)} against {step_name(quarter)} '
               f'on all the trials, {disagree30} on the first 30.')
 

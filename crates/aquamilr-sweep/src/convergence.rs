@@ -220,10 +220,10 @@ impl Comparison {
     /// behind it (results/mechanisms/convergence/ladder/). A small p says the step moved the
     /// outcomes, not the sample.
     pub fn paired_p_values(&self) -> (f64, f64) {
-        let test = |counts: &dyn Fn(Outcome) -> bool| {
+        let test = |in_share: &dyn Fn(Outcome) -> bool| {
             let (mut b, mut c) = (0, 0);
             for (coarse, fine) in self.coarse.trials.iter().zip(&self.fine.trials) {
-                match (counts(coarse.outcome), counts(fine.outcome)) {
+                match (in_share(coarse.outcome), in_share(fine.outcome)) {
                     (true, false) => b += 1,
                     (false, true) => c += 1,
                     _ => {}
@@ -251,6 +251,51 @@ impl Comparison {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn ensemble(outcomes: &[Outcome]) -> Ensemble {
+        let trial = |outcome| TrialLoads {
+            outcome,
+            mean_speed_m_s: 0.0,
+            mean_load: 0.0,
+            mean_unstalled_load: 0.0,
+            loaded_ticks: 0,
+            ticks: 1,
+        };
+        Ensemble { dt_s: 0.005, trials: outcomes.iter().map(|&o| trial(o)).collect() }
+    }
+
+    #[test]
+    fn the_paired_test_counts_only_trials_that_changed_and_pairs_them_by_seed() {
+        use Outcome::{Jammed, MotorFailure, Timeout, Traversed};
+        // Trial by trial: 5 traversals lost to motor failures, 1 jam that became a traversal,
+        // 4 unchanged. Traversed: 5 against 1 discordant pairs, p = 2 (1 + 6) / 64.
+        let coarse =
+            [Traversed; 5].into_iter().chain([Jammed]).chain([Traversed, Timeout, MotorFailure, Jammed]);
+        let fine = [MotorFailure; 5].into_iter().chain([Traversed]).chain([
+            Traversed,
+            Timeout,
+            MotorFailure,
+            Jammed,
+        ]);
+        let comparison = Comparison {
+            label: "test".into(),
+            coarse: ensemble(&coarse.collect::<Vec<_>>()),
+            fine: ensemble(&fine.collect::<Vec<_>>()),
+        };
+        let (traversed, events) = comparison.paired_p_values();
+        assert!((traversed - 14.0 / 64.0).abs() < 1e-15, "{traversed}");
+        // Events (jams and motor failures): the same 5 against 1 the other way.
+        assert!((events - 14.0 / 64.0).abs() < 1e-15, "{events}");
+        // The same counts in another order are not the same pairs: 4 traversals at each step
+        // but all in different trials is 4 against 4, no evidence of a change.
+        let shifted = Comparison {
+            label: "test".into(),
+            coarse: ensemble(&[Traversed, Traversed, Traversed, Traversed, Jammed, Jammed, Jammed, Jammed]),
+            fine: ensemble(&[Jammed, Jammed, Jammed, Jammed, Traversed, Traversed, Traversed, Traversed]),
+        };
+        assert_eq!(shifted.paired_p_values(), (1.0, 1.0));
+        assert!(shifted.outcomes_agree());
+    }
 
     #[test]
     fn equal_shares_agree_and_opposite_ones_do_not() {
