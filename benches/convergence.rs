@@ -5,6 +5,9 @@
 //! says the step moved the outcomes; the interval rule alone also flags chance). Run it with
 //! `benches/convergence.sh` (or
 //! `cargo bench -p aquamilr-cli --bench convergence -- [--trials N] [--factor F] [--jobs N]`).
+//! `--overlay FILE` puts a partial scenario on every case, as `aquamilr reproduce --calibrated`
+//! does: `--overlay scenarios/calibrated.json` checks the calibrated model at its own step and at
+//! a quarter of it.
 
 use std::path::Path;
 
@@ -14,8 +17,9 @@ use aquamilr_sweep::trial_seed;
 /// A case: its label, a sweep file and the grid values that pick one of its configurations.
 type Case = (&'static str, &'static str, &'static [(&'static str, f64)]);
 
-/// The cases of issue 8: the controller experiment, the G sweep's low and reference G, and the
-/// top of the omega sweep.
+/// The cases of issue 8 (the controller experiment, the G sweep's low and reference G, and the
+/// top of the omega sweep) and of issue 18 (the xi sweep's G = 0 at xi = 0.3, the one
+/// configuration whose outcomes moved with the step in the calibrated model at 5 ms).
 const CASES: &[Case] = &[
     ("controller, fixed G = 1", "controller.json", &[("compliance.feedback", 0.0)]),
     ("controller, feedback", "controller.json", &[("compliance.feedback", 1.0)]),
@@ -23,6 +27,7 @@ const CASES: &[Case] = &[
     ("G sweep, G = 0.25", "g_sweep.json", &[("compliance.g", 0.25)]),
     ("G sweep, G = 1", "g_sweep.json", &[("compliance.g", 1.0)]),
     ("omega sweep, 0.15 Hz", "omega_sweep.json", &[("gait.temporal_freq_hz", 0.15)]),
+    ("xi sweep, G = 0, xi = 0.3", "xi_sweep.json", &[("compliance.g", 0.0), ("gait.spatial_freq", 0.3)]),
 ];
 
 fn value_of(value: &serde_json::Value) -> f64 {
@@ -51,6 +56,17 @@ fn main() {
             (key, serde_json::from_str(value).unwrap_or(serde_json::Value::String(value.into())))
         })
         .collect();
+    // --overlay FILE: a partial scenario (such as scenarios/calibrated.json) set on every case
+    // before the --set overrides.
+    let overlay: Vec<(aquamilr_keys::Key, serde_json::Value)> =
+        match args.iter().position(|a| a == "--overlay").and_then(|k| args.get(k + 1)) {
+            // cargo runs a bench in its package's folder: a relative FILE is the workspace's.
+            Some(file) => aquamilr_report::reproduction::overlay_of(
+                &aquamilr_files::read_json(&Path::new(env!("CARGO_MANIFEST_DIR")).join("../..").join(file))
+                    .expect("--overlay FILE: a JSON scenario overlay"),
+            ),
+            None => Vec::new(),
+        };
     let sweeps = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/sweeps");
     let pool = rayon::ThreadPoolBuilder::new().num_threads(jobs).build().expect("worker threads start");
     println!(
@@ -75,7 +91,7 @@ fn main() {
             })
             .expect("the configuration is in the sweep");
         let mut document = configuration.scenario.to_value();
-        for (key, value) in &sets {
+        for (key, value) in overlay.iter().chain(&sets) {
             key.set(&mut document, value.clone()).expect("a scenario key");
         }
         let scenario = aquamilr_sim::Scenario::from_value(document).expect("a valid override");

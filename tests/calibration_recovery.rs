@@ -133,3 +133,35 @@ fn known_post_friction_comes_back_from_synthetic_trials_in_a_channel_of_posts() 
     let friction = best["lattice"]["friction"].as_f64().unwrap();
     assert!((friction - 0.45).abs() < 0.1, "post friction {friction}, known 0.45");
 }
+
+/// Cable slack, the mechanism the refit at 1.25 ms frees (issue 18: at that step it is the one
+/// new mechanism that moves claims), comes back from synthetic open-water trials at 1 and 3 mm
+/// (default 0) to within 0.3 mm. At 0.15 Hz the free play costs amplitude: the rms joint angle
+/// is 34.7 deg without slack and 30.4 deg at 3 mm, and open water makes a trial independent of
+/// its start. Measured before choosing the tolerance: calibration seeds 7, 8 and 9 gave 1.02,
+/// 0.86 and 1.03 mm for 1 mm, and 2.96, 2.88 and 2.95 mm for 3 mm.
+#[test]
+fn known_cable_slack_comes_back_from_synthetic_open_water_trials() {
+    for known in [1.0, 3.0] {
+        let dir = tempfile::tempdir().unwrap();
+        write(dir.path(), "water.json", &open_water());
+        robot_trials(dir.path(), "water.json", 3, &[&format!("cable.slack_mm={known}")]);
+        write(
+            dir.path(),
+            "calibration.json",
+            &json!({
+                "name": "slack", "base": "water.json", "seed": 7, "trials": 3,
+                "free": {"cable.slack_mm": [0.0, 5.0]},
+                "targets": [{"kind": "trials", "path": "robot"}]
+            }),
+        );
+        let output =
+            aquamilr(&["calibrate", "calibration.json", "--budget", "30", "--out", "out"], dir.path());
+        assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+        let best: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(dir.path().join("out/best.json")).unwrap())
+                .unwrap();
+        let slack = best["cable"]["slack_mm"].as_f64().unwrap();
+        assert!((slack - known).abs() < 0.3, "cable slack {slack} mm, known {known} mm");
+    }
+}

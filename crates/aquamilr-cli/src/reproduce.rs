@@ -51,7 +51,7 @@ pub struct ReproduceArgs {
     calibrated: PathBuf,
     /// The calibration file the calibrated model came from: its targets say which experiments
     /// were fitted and which held out.
-    #[arg(long, default_value = "scenarios/calibration/paper.json")]
+    #[arg(long, default_value = "scenarios/calibration/paper_fine.json")]
     calibration: PathBuf,
     /// Keep the experiment folders this model already made from the same plans (resuming any
     /// that stopped) instead of running them again; only the others run, and only those are
