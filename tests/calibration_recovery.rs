@@ -13,6 +13,15 @@ mod calibration_support;
 use calibration_support::{aquamilr, open_water, robot_trials, write};
 use serde_json::json;
 
+/// Runs `aquamilr calibrate calibration.json --budget BUDGET --out out` in `dir`, which must
+/// succeed, and returns its best.json.
+fn calibrated_best(dir: &std::path::Path, budget: u32) -> serde_json::Value {
+    let budget = budget.to_string();
+    let output = aquamilr(&["calibrate", "calibration.json", "--budget", &budget, "--out", "out"], dir);
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    serde_json::from_str(&std::fs::read_to_string(dir.join("out/best.json")).unwrap()).unwrap()
+}
+
 #[test]
 fn known_drag_and_servo_speed_come_back_from_synthetic_robot_trials() {
     let dir = tempfile::tempdir().unwrap();
@@ -27,10 +36,7 @@ fn known_drag_and_servo_speed_come_back_from_synthetic_robot_trials() {
             "targets": [{"kind": "trials", "path": "robot"}]
         }),
     );
-    let output = aquamilr(&["calibrate", "calibration.json", "--budget", "60", "--out", "out"], dir.path());
-    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
-    let best: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.path().join("out/best.json")).unwrap()).unwrap();
+    let best = calibrated_best(dir.path(), 60);
     let drag = best["fluid"]["drag_axial"].as_f64().unwrap();
     let speed = best["servo"]["no_load_speed_rpm"].as_f64().unwrap();
     assert!((drag - 0.25).abs() < 0.02, "axial drag {drag}, known 0.25");
@@ -75,10 +81,7 @@ fn hardware_logs_with_a_head_track_recover_the_axial_drag() {
             "targets": [{"kind": "trials", "path": "robot"}]
         }),
     );
-    let output = aquamilr(&["calibrate", "calibration.json", "--budget", "24", "--out", "out"], dir.path());
-    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
-    let best: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.path().join("out/best.json")).unwrap()).unwrap();
+    let best = calibrated_best(dir.path(), 24);
     let drag = best["fluid"]["drag_axial"].as_f64().unwrap();
     assert!((drag - 0.25).abs() < 0.02, "axial drag {drag}, known 0.25");
     let report = std::fs::read_to_string(dir.path().join("out/report.md")).unwrap();
@@ -126,10 +129,7 @@ fn known_post_friction_comes_back_from_synthetic_trials_in_a_channel_of_posts() 
             "targets": [{"kind": "trials", "path": "robot"}]
         }),
     );
-    let output = aquamilr(&["calibrate", "calibration.json", "--budget", "40", "--out", "out"], dir.path());
-    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
-    let best: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.path().join("out/best.json")).unwrap()).unwrap();
+    let best = calibrated_best(dir.path(), 40);
     let friction = best["lattice"]["friction"].as_f64().unwrap();
     assert!((friction - 0.45).abs() < 0.1, "post friction {friction}, known 0.45");
 }
@@ -155,12 +155,7 @@ fn known_cable_slack_comes_back_from_synthetic_open_water_trials() {
                 "targets": [{"kind": "trials", "path": "robot"}]
             }),
         );
-        let output =
-            aquamilr(&["calibrate", "calibration.json", "--budget", "30", "--out", "out"], dir.path());
-        assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
-        let best: serde_json::Value =
-            serde_json::from_str(&std::fs::read_to_string(dir.path().join("out/best.json")).unwrap())
-                .unwrap();
+        let best = calibrated_best(dir.path(), 30);
         let slack = best["cable"]["slack_mm"].as_f64().unwrap();
         assert!((slack - known).abs() < 0.3, "cable slack {slack} mm, known {known} mm");
     }

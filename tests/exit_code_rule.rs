@@ -45,8 +45,11 @@ fn an_output_folder_that_cannot_be_made_exits_1_for_every_command() {
     let scenario = shipped_text("regular_lattice.json");
     let short = "trial.max_time_s=2";
     std::fs::write(work.join("robot.json"), "{}").unwrap();
-    let (sweeps, calibrated, calibration) =
-        (shipped_text("sweeps"), shipped_text("calibrated.json"), shipped_text("calibration/paper.json"));
+    let (sweeps, calibrated, calibration) = (
+        shipped_text("sweeps"),
+        shipped_text("calibrated.json"),
+        shipped_text("calibration/paper_fine.json"),
+    );
     calibration_support::lattice_calibration(work);
 
     cannot_write(&["run", &scenario, "--set", short, "--out", blocked], work, blocked);

@@ -95,8 +95,11 @@ fn a_second_process_on_a_held_folder_is_refused_naming_the_holder() {
     );
     assert_eq!(shard.code, 0, "{}", shard.stderr);
     refused_naming(&["merge", "shard", "--out", "held"], work, pid);
-    let (sweeps, calibrated, calibration) =
-        (shipped_text("sweeps"), shipped_text("calibrated.json"), shipped_text("calibration/paper.json"));
+    let (sweeps, calibrated, calibration) = (
+        shipped_text("sweeps"),
+        shipped_text("calibrated.json"),
+        shipped_text("calibration/paper_fine.json"),
+    );
     refused_naming(
         &[
             "reproduce",

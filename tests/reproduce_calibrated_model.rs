@@ -88,3 +88,43 @@ fn a_broken_calibration_file_is_refused_before_any_trial() {
     assert!(String::from_utf8_lossy(&output.stderr).contains("calibration.json"));
     assert!(!dir.path().join("paper").exists(), "no trial ran");
 }
+
+/// The shipped calibrated model is what its calibration found: every free key of
+/// `scenarios/calibration/paper_fine.json` at the value of the committed
+/// `results/calibration/paper_fine/best.json`, the step of the calibration's base (the step it
+/// was fitted at), and nothing else. A refit that is not copied over, or a calibrated file edited
+/// by hand, fails here.
+#[test]
+fn the_shipped_calibrated_model_is_the_refits_best_at_the_refits_step() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let read = |path: &str| -> serde_json::Value {
+        serde_json::from_str(&std::fs::read_to_string(root.join(path)).unwrap()).unwrap()
+    };
+    let calibration = read("scenarios/calibration/paper_fine.json");
+    let best = read("results/calibration/paper_fine/best.json");
+    let base = read(&format!("scenarios/calibration/{}", calibration["base"].as_str().unwrap()));
+    let shipped = read("scenarios/calibrated.json");
+    let value = |document: &serde_json::Value, key: &str| {
+        let (section, name) = key.split_once('.').unwrap();
+        document[section][name].clone()
+    };
+    let free = calibration["free"].as_object().unwrap();
+    let mut keys: Vec<String> = free.keys().cloned().collect();
+    for key in &keys {
+        assert!(best[key.split_once('.').unwrap().0].is_object(), "best.json lacks {key}");
+        assert_eq!(value(&shipped, key), value(&best, key), "{key}");
+    }
+    assert!(value(&base, "sim.dt_s").is_number(), "the refit's base names its step");
+    assert_eq!(value(&shipped, "sim.dt_s"), value(&base, "sim.dt_s"), "the step it was fitted at");
+    keys.push("sim.dt_s".into());
+    let mut set: Vec<String> = shipped
+        .as_object()
+        .unwrap()
+        .iter()
+        .filter(|(section, _)| *section != "description")
+        .flat_map(|(section, keys)| keys.as_object().unwrap().keys().map(move |k| format!("{section}.{k}")))
+        .collect();
+    keys.sort();
+    set.sort();
+    assert_eq!(set, keys, "calibrated.json sets exactly the free keys and the step");
+}
