@@ -12,7 +12,9 @@
 //! - every servo follows: Present Position within 1000 ticks of the goal sent the tick before
 //!   on at least 95 % of reads (at 0.15 Hz the script's slack branch pays cable out at
 //!   5180 ticks/s, faster than the servo's 3891 ticks/s, so a servo that follows lags by up to
-//!   about 1000 ticks at the end of each pay-out; one that refuses its goals is thousands off);
+//!   about 1000 ticks at the end of each pay-out; one that refuses its goals is thousands off).
+//!   A servo whose trial.json lists a hardware error (the overload of a wedged body, physics)
+//!   is excused; the run is then rehearsed once more and that one must have none;
 //! - no communication error (a late reply, a missing one, a refused torque enable), and the
 //!   two sync reads in step: no load read above 1000 (a position read as a load would be).
 //!   With both cores busy, at most one: the client, a Python loop that busy-waits for its
@@ -154,16 +156,29 @@ fn head_first_advance_m(trajectory: &Path) -> f64 {
         .sum()
 }
 
-/// The start pose: one from which the script's body leaves the lattice after about 0.8 m, in
-/// 12-15 s, then swims on in open water. From some starts (seed 1, the default, about one run
+/// The start pose: one from which the script's body leaves the lattice after 0.4-0.9 m, in
+/// 6-14 s (measured over 5 runs with both cores busy: the path depends on when each goal
+/// arrives), then swims on in open water. From some starts (seed 1, the default, about one run
 /// in ten) the script's gait can wedge the body between two posts and hold a servo at stall
 /// until its overload trips, a motor failure, as on the robot; that servo then stops following.
 /// That is the physics' (the overload latch has its own test, `a_stalled_servo_latches_overload_
 /// and_drops_torque` in aquamilr-sim-bus), not the bus's, which is what this test is about.
 const SEED: &str = "2";
 
-/// The whole check on one host load.
-fn the_lab_script_rehearses(busy_cores: usize) {
+/// How one rehearsal went, once the bus's checks have passed.
+enum Rehearsed {
+    /// Every servo followed and the head advanced.
+    Swam,
+    /// The physics wedged the body: these servos (ID, Hardware Error Status names) latched an
+    /// error, the overload of a stall, and dropped their torque; every other servo followed.
+    Wedged(Vec<(u64, Vec<String>)>),
+}
+
+/// One rehearsal on a host with `busy_cores` kept busy. The bus's checks always hold; the
+/// following and the advance are the physics' too, and a servo that latched a hardware error
+/// (a motor failure, which the trial records) is excused from them, the run then reported as
+/// [`Rehearsed::Wedged`].
+fn rehearse_once(busy_cores: usize) -> Rehearsed {
     let dir = tempfile::tempdir().unwrap();
     let regular = scenario("regular_lattice.json");
     let robot = scenario("robot.json");
@@ -173,9 +188,6 @@ fn the_lab_script_rehearses(busy_cores: usize) {
 
     let (lowest, highest) = report.goal_range_ticks;
     assert!(lowest < -2000 && highest > 7000, "{load}: the lab's goals leave one turn: {lowest}..{highest}");
-    for (id, fraction) in &report.following {
-        assert!(*fraction >= 0.95, "{load}: ID {id} within 1000 ticks of its goal on {fraction:.3} of reads");
-    }
     assert_eq!(report.following.len(), 10);
     let allowed = if busy_cores == 0 { 0 } else { 1 };
     assert!(report.errors.len() <= allowed, "{load}: communication errors {:?}", report.errors);
@@ -196,14 +208,46 @@ fn the_lab_script_rehearses(busy_cores: usize) {
     assert_eq!(trial["scenario_name"], "regular_lattice");
     let servos = trial["rehearsal"]["servos"].as_array().unwrap();
     assert_eq!(servos.len(), 10);
+    let mut latched = Vec::new();
     for servo in servos {
         assert_eq!(servo["goals_refused"], 0, "{load}: {servo}");
         assert!(servo["goals_received"].as_u64().unwrap() > 100, "{load}: {servo}");
         assert!(servo["reads_answered"].as_u64().unwrap() > 200, "{load}: {servo}");
+        if let Some(errors) = servo["hardware_errors"].as_array() {
+            let names = errors.iter().map(|name| name.as_str().unwrap().to_string()).collect();
+            latched.push((servo["id"].as_u64().unwrap(), names));
+        }
     }
     assert!(trial["rehearsal"]["host_stalls"]["count"].is_u64(), "{load}: stalls counted");
+
+    for (id, fraction) in &report.following {
+        if latched.iter().all(|(latched_id, _)| *latched_id != u64::from(*id)) {
+            assert!(
+                *fraction >= 0.95,
+                "{load}: ID {id} within 1000 ticks of its goal on {fraction:.3} of reads"
+            );
+        }
+    }
+    if !latched.is_empty() {
+        return Rehearsed::Wedged(latched);
+    }
     let advance_m = head_first_advance_m(&out.join("trajectory.csv"));
     assert!(advance_m >= 0.25, "{load}: the head advanced {advance_m:.2} m along the body's axis");
+    Rehearsed::Swam
+}
+
+/// The whole check on one host load. The rehearsal runs in real time, so its trajectory depends
+/// on when each goal arrives, and from a start that usually swims out (see [`SEED`]) the gait
+/// can still, now and then, wedge the body and trip a servo's overload (it did once in CI, with
+/// both cores busy: one servo followed on 0.647 of reads). Such a run says nothing about the bus,
+/// whose checks it has passed, so it is rehearsed once more, and that run must swim.
+fn the_lab_script_rehearses(busy_cores: usize) {
+    if let Rehearsed::Wedged(latched) = rehearse_once(busy_cores) {
+        eprintln!("{busy_cores} busy cores: the body wedged (latched {latched:?}); rehearsing once more");
+        if let Rehearsed::Wedged(latched) = rehearse_once(busy_cores) {
+            panic!("{busy_cores} busy cores: the body wedged twice running (latched {latched:?})");
+        }
+    }
 }
 
 /// The rehearsals run one after another: each measures timing on the whole machine.

@@ -14,24 +14,26 @@ use aquamilr_servo_bus::ServoTally;
 use aquamilr_sim::{Model, ValidScenario};
 use aquamilr_sim_bus::{RehearsalRecord, TrialEnd};
 use aquamilr_viewer::{TRIAL_PAGE, replay_html, trial_replay};
+use aquamilr_xl430::hardware_error_list;
 
 /// Writes `record`'s folder into `dir`: the trial of `scenario` (compiled to `model`) and the
-/// bus's `tallies` (ID, tally).
+/// bus's `tallies` (ID, tally, Hardware Error Status).
 pub fn write(
     dir: &Path,
     scenario: &ValidScenario,
     model: &Model,
     record: &RehearsalRecord,
-    tallies: &[(u8, ServoTally)],
+    tallies: &[(u8, ServoTally, u8)],
 ) -> anyhow::Result<()> {
     let mut servos: Vec<ServoBusCounts> = tallies
         .iter()
-        .map(|(id, tally)| ServoBusCounts {
+        .map(|(id, tally, error_bits)| ServoBusCounts {
             id: *id,
             goals_received: tally.goal_writes,
             goals_refused: tally.goal_refusals,
             last_refusal: tally.last_goal_refusal.map(|refusal| refusal.to_string()),
             reads_answered: tally.reads_answered,
+            hardware_errors: hardware_error_list(*error_bits),
         })
         .collect();
     servos.sort_by_key(|servo| servo.id);

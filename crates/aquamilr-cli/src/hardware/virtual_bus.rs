@@ -230,8 +230,12 @@ fn rehearse(rehearsal: Rehearsal, server: &PtyServer, stop: &StopRequest) -> any
     let Rehearsal { live, scenario, model, out } = rehearsal;
     let write = |record: &RehearsalRecord| -> anyhow::Result<()> {
         let Some(dir) = &out else { return Ok(()) };
-        let tallies = server
-            .with_bus(|bus| bus.servos().iter().map(|servo| (servo.id(), servo.tally)).collect::<Vec<_>>());
+        let tallies = server.with_bus(|bus| {
+            bus.servos()
+                .iter()
+                .map(|servo| (servo.id(), servo.tally, servo.table.hardware_error_status()))
+                .collect::<Vec<_>>()
+        });
         rehearsal_files::write(dir, &scenario, &model, record, &tallies)
     };
     let mut next_line = Instant::now();
