@@ -13,8 +13,9 @@
 //!   on at least 95 % of reads (at 0.15 Hz the script's slack branch pays cable out at
 //!   5180 ticks/s, faster than the servo's 3891 ticks/s, so a servo that follows lags by up to
 //!   about 1000 ticks at the end of each pay-out; one that refuses its goals is thousands off).
-//!   A servo whose trial.json lists a hardware error (the overload of a wedged body, physics)
-//!   is excused; the run is then rehearsed once more and that one must have none;
+//!   If a servo's trial.json lists a hardware error (the overload of a wedged body, physics),
+//!   following and advance are not judged and the run is rehearsed once more, which must
+//!   have none;
 //! - no communication error (a late reply, a missing one, a refused torque enable), and the
 //!   two sync reads in step: no load read above 1000 (a position read as a load would be).
 //!   With both cores busy, at most one: the client, a Python loop that busy-waits for its
@@ -157,7 +158,7 @@ fn head_first_advance_m(trajectory: &Path) -> f64 {
 }
 
 /// The start pose: one from which the script's body leaves the lattice after 0.4-0.9 m, in
-/// 6-14 s (measured over 5 runs with both cores busy: the path depends on when each goal
+/// 6-14 s (measured over 11 runs with both cores busy: the path depends on when each goal
 /// arrives), then swims on in open water. From some starts (seed 1, the default, about one run
 /// in ten) the script's gait can wedge the body between two posts and hold a servo at stall
 /// until its overload trips, a motor failure, as on the robot; that servo then stops following.
@@ -169,15 +170,16 @@ const SEED: &str = "2";
 enum Rehearsed {
     /// Every servo followed and the head advanced.
     Swam,
-    /// The physics wedged the body: these servos (ID, Hardware Error Status names) latched an
-    /// error, the overload of a stall, and dropped their torque; every other servo followed.
-    Wedged(Vec<(u64, Vec<String>)>),
+    /// The physics wedged the body: the `latched` servos (ID, Hardware Error Status names)
+    /// latched an error, the overload of a stall, and dropped their torque. A wedged body can
+    /// hold its other servos off their goals too, so `following` (ID, share of reads within
+    /// 1000 ticks) is reported, not judged.
+    Wedged { latched: Vec<(u64, Vec<String>)>, following: Vec<(u8, f64)> },
 }
 
-/// One rehearsal on a host with `busy_cores` kept busy. The bus's checks always hold; the
-/// following and the advance are the physics' too, and a servo that latched a hardware error
-/// (a motor failure, which the trial records) is excused from them, the run then reported as
-/// [`Rehearsed::Wedged`].
+/// One rehearsal on a host with `busy_cores` kept busy. The bus's checks always hold. The
+/// following and the advance are the physics' too: if a servo latched a hardware error (a motor
+/// failure, which the trial records), neither is judged and the run is [`Rehearsed::Wedged`].
 fn rehearse_once(busy_cores: usize) -> Rehearsed {
     let dir = tempfile::tempdir().unwrap();
     let regular = scenario("regular_lattice.json");
@@ -220,16 +222,11 @@ fn rehearse_once(busy_cores: usize) -> Rehearsed {
     }
     assert!(trial["rehearsal"]["host_stalls"]["count"].is_u64(), "{load}: stalls counted");
 
-    for (id, fraction) in &report.following {
-        if latched.iter().all(|(latched_id, _)| *latched_id != u64::from(*id)) {
-            assert!(
-                *fraction >= 0.95,
-                "{load}: ID {id} within 1000 ticks of its goal on {fraction:.3} of reads"
-            );
-        }
-    }
     if !latched.is_empty() {
-        return Rehearsed::Wedged(latched);
+        return Rehearsed::Wedged { latched, following: report.following };
+    }
+    for (id, fraction) in &report.following {
+        assert!(*fraction >= 0.95, "{load}: ID {id} within 1000 ticks of its goal on {fraction:.3} of reads");
     }
     let advance_m = head_first_advance_m(&out.join("trajectory.csv"));
     assert!(advance_m >= 0.25, "{load}: the head advanced {advance_m:.2} m along the body's axis");
@@ -240,12 +237,18 @@ fn rehearse_once(busy_cores: usize) -> Rehearsed {
 /// on when each goal arrives, and from a start that usually swims out (see [`SEED`]) the gait
 /// can still, now and then, wedge the body and trip a servo's overload (it did once in CI, with
 /// both cores busy: one servo followed on 0.647 of reads). Such a run says nothing about the bus,
-/// whose checks it has passed, so it is rehearsed once more, and that run must swim.
+/// whose checks it has passed, so it is rehearsed once more, and that run must swim. Twice
+/// running fails: a wedge that comes every time is the physics' to mend, and is not hidden.
 fn the_lab_script_rehearses(busy_cores: usize) {
-    if let Rehearsed::Wedged(latched) = rehearse_once(busy_cores) {
-        eprintln!("{busy_cores} busy cores: the body wedged (latched {latched:?}); rehearsing once more");
-        if let Rehearsed::Wedged(latched) = rehearse_once(busy_cores) {
-            panic!("{busy_cores} busy cores: the body wedged twice running (latched {latched:?})");
+    if let Rehearsed::Wedged { latched, following } = rehearse_once(busy_cores) {
+        eprintln!(
+            "{busy_cores} busy cores: the body wedged (latched {latched:?}, following {following:?}); \
+             rehearsing once more"
+        );
+        if let Rehearsed::Wedged { latched, following } = rehearse_once(busy_cores) {
+            panic!(
+                "{busy_cores} busy cores: the body wedged twice running (latched {latched:?}, following {following:?})"
+            );
         }
     }
 }
