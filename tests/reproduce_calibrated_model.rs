@@ -128,3 +128,54 @@ fn the_shipped_calibrated_model_is_the_refits_best_at_the_refits_step() {
     set.sort();
     assert_eq!(set, keys, "calibrated.json sets exactly the free keys and the step");
 }
+
+/// The refit's base scenes (`scenarios/calibration/fine/`) are copies, because a calibration
+/// file names one base and no overlay: each must stay the lattice scene of the same name with
+/// only its name and description, the refit's step (`sim.dt_s`) and its start (every key the
+/// first fit freed, at the committed `results/calibration/paper/best.json`'s value) changed. A
+/// lattice scene edited without its copy fails here.
+#[test]
+fn the_refits_base_scenes_are_the_lattice_scenes_at_the_refits_step_and_start() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let read = |path: &str| -> serde_json::Value {
+        serde_json::from_str(&std::fs::read_to_string(root.join(path)).unwrap()).unwrap()
+    };
+    /// Every leaf of `document` as (dotted key, value).
+    fn leaves(document: &serde_json::Value, prefix: &str, out: &mut Vec<(String, serde_json::Value)>) {
+        match document {
+            serde_json::Value::Object(map) => {
+                for (key, inner) in map {
+                    let path = if prefix.is_empty() { key.clone() } else { format!("{prefix}.{key}") };
+                    leaves(inner, &path, out);
+                }
+            }
+            leaf => out.push((prefix.to_string(), leaf.clone())),
+        }
+    }
+    let flat = |document: &serde_json::Value| {
+        let mut out = Vec::new();
+        leaves(document, "", &mut out);
+        out.into_iter().collect::<std::collections::BTreeMap<_, _>>()
+    };
+    let first_fit = flat(&read("results/calibration/paper/best.json"));
+    let first_free = read("scenarios/calibration/paper.json")["free"].as_object().unwrap().clone();
+    let step = read("scenarios/calibrated.json")["sim"]["dt_s"].clone();
+    for scene in ["regular_lattice", "random_lattice"] {
+        let plain = flat(&read(&format!("scenarios/{scene}.json")));
+        let copy = flat(&read(&format!("scenarios/calibration/fine/{scene}.json")));
+        let mut expected = plain.clone();
+        expected.insert("name".into(), format!("{scene}_fine").into());
+        expected.insert("sim.dt_s".into(), step.clone());
+        for key in first_free.keys() {
+            let value = first_fit.get(key).unwrap_or_else(|| panic!("the first fit's best.json lacks {key}"));
+            expected.insert(key.clone(), value.clone());
+        }
+        let description = copy["description"].as_str().unwrap();
+        assert!(
+            description.starts_with(plain["description"].as_str().unwrap()),
+            "{scene}: the copy's description starts with the scene's"
+        );
+        expected.insert("description".into(), description.into());
+        assert_eq!(copy, expected, "{scene}: the refit's base is the scene at the refit's step and start");
+    }
+}
