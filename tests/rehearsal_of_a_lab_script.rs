@@ -174,7 +174,7 @@ enum Rehearsed {
     /// latched an error, the overload of a stall, and dropped their torque. A wedged body can
     /// hold its other servos off their goals too, so `following` (ID, share of reads within
     /// 1000 ticks) is reported, not judged.
-    Wedged { latched: Vec<(u64, Vec<String>)>, following: Vec<(u8, f64)> },
+    Wedged { latched: Vec<(u64, String)>, following: Vec<(u8, f64)> },
 }
 
 /// One rehearsal on a host with `busy_cores` kept busy. The bus's checks always hold. The
@@ -215,9 +215,8 @@ fn rehearse_once(busy_cores: usize) -> Rehearsed {
         assert_eq!(servo["goals_refused"], 0, "{load}: {servo}");
         assert!(servo["goals_received"].as_u64().unwrap() > 100, "{load}: {servo}");
         assert!(servo["reads_answered"].as_u64().unwrap() > 200, "{load}: {servo}");
-        if let Some(errors) = servo["hardware_errors"].as_array() {
-            let names = errors.iter().map(|name| name.as_str().unwrap().to_string()).collect();
-            latched.push((servo["id"].as_u64().unwrap(), names));
+        if let Some(names) = servo["hardware_error"].as_str() {
+            latched.push((servo["id"].as_u64().unwrap(), names.to_string()));
         }
     }
     assert!(trial["rehearsal"]["host_stalls"]["count"].is_u64(), "{load}: stalls counted");

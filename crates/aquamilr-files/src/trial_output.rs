@@ -91,10 +91,11 @@ pub struct ServoBusCounts {
     /// Reads (read, sync read, bulk read) answered.
     pub reads_answered: u64,
     /// The e-manual's names of the Hardware Error Status bits the servo holds when the folder is
-    /// written (`overload` after a stall past the servo's overload time: a motor failure, which
-    /// drops its torque until a reboot). Empty, and left out of the file, for a healthy servo.
-    #[serde(default, skip_serializing_if = "Vec::is_empty")]
-    pub hardware_errors: Vec<String>,
+    /// written, e.g. `overload` after a stall past the servo's overload time (a motor failure,
+    /// which drops its torque until a reboot) or `overheating, overload`. Left out of the file
+    /// for a healthy servo.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub hardware_error: Option<String>,
 }
 
 impl TrialFile {

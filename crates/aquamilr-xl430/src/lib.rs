@@ -80,9 +80,9 @@ pub fn rpm_to_ticks_per_s(speed_rpm: f64) -> f64 {
     speed_rpm * TICKS_PER_TURN / 60.0
 }
 
-/// The names of the bits set in a Hardware Error Status, lowest bit first, e.g. `overheating`
-/// and `overload` for 0x24; a bit the e-manual does not name reads as `bit 0x40`.
-pub fn hardware_error_list(status: u8) -> Vec<String> {
+/// The names of the bits set in a Hardware Error Status, e.g. `overheating, overload` for 0x24;
+/// a bit the e-manual does not name reads as `bit 0x40`.
+pub fn hardware_error_names(status: u8) -> String {
     (0..8)
         .map(|bit| 1u8 << bit)
         .filter(|&mask| status & mask != 0)
@@ -90,12 +90,8 @@ pub fn hardware_error_list(status: u8) -> Vec<String> {
             Some((_, name)) => (*name).to_string(),
             None => format!("bit 0x{mask:02X}"),
         })
-        .collect()
-}
-
-/// [`hardware_error_list`] in one line, e.g. `overheating, overload` for 0x24.
-pub fn hardware_error_names(status: u8) -> String {
-    hardware_error_list(status).join(", ")
+        .collect::<Vec<_>>()
+        .join(", ")
 }
 
 #[cfg(test)]
@@ -109,8 +105,6 @@ mod tests {
         assert_eq!(hardware_error_names(0x08 | 0x10), "encoder, electrical shock");
         assert_eq!(hardware_error_names(0x42), "bit 0x02, bit 0x40");
         assert_eq!(hardware_error_names(0), "");
-        assert_eq!(hardware_error_list(0x24), ["overheating", "overload"]);
-        assert!(hardware_error_list(0).is_empty());
     }
 
     #[test]

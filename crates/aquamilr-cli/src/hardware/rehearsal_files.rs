@@ -14,7 +14,7 @@ use aquamilr_servo_bus::ServoTally;
 use aquamilr_sim::{Model, ValidScenario};
 use aquamilr_sim_bus::{RehearsalRecord, TrialEnd};
 use aquamilr_viewer::{TRIAL_PAGE, replay_html, trial_replay};
-use aquamilr_xl430::hardware_error_list;
+use aquamilr_xl430::hardware_error_names;
 
 /// Writes `record`'s folder into `dir`: the trial of `scenario` (compiled to `model`) and the
 /// bus's `tallies` (ID, tally, Hardware Error Status).
@@ -33,7 +33,7 @@ pub fn write(
             goals_refused: tally.goal_refusals,
             last_refusal: tally.last_goal_refusal.map(|refusal| refusal.to_string()),
             reads_answered: tally.reads_answered,
-            hardware_errors: hardware_error_list(*error_bits),
+            hardware_error: (*error_bits != 0).then(|| hardware_error_names(*error_bits)),
         })
         .collect();
     servos.sort_by_key(|servo| servo.id);
