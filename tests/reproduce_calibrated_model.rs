@@ -179,3 +179,29 @@ fn the_refits_base_scenes_are_the_lattice_scenes_at_the_refits_step_and_start() 
         assert_eq!(copy, expected, "{scene}: the refit's base is the scene at the refit's step and start");
     }
 }
+
+/// The committed reproduction (`results/paper` and its `calibrated/`) and the refit it rests
+/// on (`results/calibration/paper_fine`) were made by this build's model: the fingerprint in
+/// every definition.json is this build's. A change to what the fingerprint covers (the physics,
+/// the controller's core, the servo's facts, the vendored rapier) that is committed without
+/// rerunning them fails here; `reproduce` would otherwise find them all stale.
+#[test]
+fn the_committed_reproduction_is_this_builds_model() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let mut folders = vec!["results/calibration/paper_fine".to_string()];
+    for experiment in ["g_sweep", "xi_sweep", "amplitude_sweep", "omega_sweep", "controller"] {
+        folders.push(format!("results/paper/{experiment}"));
+        folders.push(format!("results/paper/calibrated/{experiment}"));
+    }
+    for folder in &folders {
+        let definition: serde_json::Value = serde_json::from_str(
+            &std::fs::read_to_string(root.join(folder).join("definition.json")).unwrap(),
+        )
+        .unwrap();
+        assert_eq!(
+            definition["model_fingerprint"],
+            aquamilr_sim::MODEL_FINGERPRINT,
+            "{folder} was made by another model: rerun it (`aquamilr reproduce`) or undo the change"
+        );
+    }
+}
