@@ -23,8 +23,10 @@ conventions). This client follows them, and measures what the lab would see:
 It writes a JSON report: ticks run and their rate, communication errors (any read or write
 that did not come back as COMM_SUCCESS, or a status with an error), the goal range, the
 largest |Present Load| read (at most 1000 from a servo; a position misread as a load, once the
-sync reads are out of step, is thousands), and per servo the fraction of reads whose Present
-Position lay within the tolerance of the goal sent the tick before.
+sync reads are out of step, is thousands), per servo the fraction of reads whose Present
+Position lay within the tolerance of the goal sent the tick before, and, for the reads that did
+not, how many there were, their median |Present Load| and how many read at stall (>= 990);
+and the fraction of reads on goal or held off it (off goal at |Present Load| >= 900).
 """
 
 import argparse
@@ -62,6 +64,12 @@ JOINTS = 5
 PERIOD_S = 0.05
 THRESHOLDS = [(700, 1.6), (500, 1.4), (300, 1.2)]
 HOLD_TICKS = 10
+# Present Load at or above which a read counts as at stall (99 % of the servo's torque).
+STALL_LOAD = 990
+# Present Load at or above which a servo off its goal counts as held off it by the body: it
+# pulls with 90 % of its torque or more. The lab's own feedback acts from 300; the gait's
+# largest load in open water and between posts it slides past is about 850.
+BLOCKED_LOAD = 900
 
 
 def tight_goal(servo_id, alpha_deg):
@@ -154,6 +162,8 @@ def main():
     time.sleep(1.0)
     compliance = Compliance()
     followed = {servo_id: 0 for servo_id in IDS}
+    off_goal_loads = {servo_id: [] for servo_id in IDS}
+    driving_or_held = {servo_id: 0 for servo_id in IDS}
     lowest, highest = min(previous.values()), max(previous.values())
     largest_load = 0
     ticks = int(round(args.duration / PERIOD_S))
@@ -171,7 +181,11 @@ def main():
             load[servo_id] = 65536 - raw if raw > 32768 else raw
         largest_load = max(largest_load, *load.values())
         for servo_id in IDS:
-            followed[servo_id] += abs(present[servo_id] - previous[servo_id]) <= args.tolerance
+            on_goal = abs(present[servo_id] - previous[servo_id]) <= args.tolerance
+            followed[servo_id] += on_goal
+            if not on_goal:
+                off_goal_loads[servo_id].append(load[servo_id])
+            driving_or_held[servo_id] += on_goal or load[servo_id] >= BLOCKED_LOAD
         g = compliance.update(load) if args.fixed_g is None else [args.fixed_g] * JOINTS
         t_s = (tick + 1) * PERIOD_S
         alpha = [
@@ -188,6 +202,21 @@ def main():
         "rate_hz": ticks / elapsed,
         "tolerance_ticks": args.tolerance,
         "following": {str(servo_id): followed[servo_id] / ticks for servo_id in IDS},
+        # The same, a read off goal with |Present Load| >= 900 counted in: the servo pulls at 90 %
+        # of its torque or more towards its goal, and the body holds it off (a post, a stop).
+        "following_or_held": {str(servo_id): driving_or_held[servo_id] / ticks for servo_id in IDS},
+        # Why a servo was off its goal: a servo held at stall by the body reads a load near
+        # 1000 (0.1 % units), one that refuses or lags its goals reads less.
+        "off_goal": {
+            str(servo_id): {
+                "reads": len(off_goal_loads[servo_id]),
+                "median_load": sorted(off_goal_loads[servo_id])[len(off_goal_loads[servo_id]) // 2]
+                if off_goal_loads[servo_id]
+                else None,
+                "reads_at_stall": sum(1 for value in off_goal_loads[servo_id] if value >= STALL_LOAD),
+            }
+            for servo_id in IDS
+        },
         "communication_errors": errors,
         "goal_range_ticks": [lowest, highest],
         "largest_load": largest_load,
