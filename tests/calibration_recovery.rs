@@ -13,9 +13,24 @@ mod calibration_support;
 use calibration_support::{aquamilr, open_water, robot_trials, write};
 use serde_json::json;
 
-/// Runs `aquamilr calibrate calibration.json --budget BUDGET --out out` in `dir`, which must
-/// succeed, and returns its best.json.
-fn calibrated_best(dir: &std::path::Path, budget: u32) -> serde_json::Value {
+/// Writes `calibration.json` in `dir` (`name`, on `base`, `trials` a configuration from `seed`,
+/// the `free` keys with their ranges, the robot trials of `robot/` as its one target), runs
+/// `aquamilr calibrate calibration.json --budget BUDGET --out out`, which must succeed, and
+/// returns its best.json.
+fn calibrated_best(
+    dir: &std::path::Path,
+    (name, base, seed, trials): (&str, &str, u64, u32),
+    free: serde_json::Value,
+    budget: u32,
+) -> serde_json::Value {
+    write(
+        dir,
+        "calibration.json",
+        &json!({
+            "name": name, "base": base, "seed": seed, "trials": trials, "free": free,
+            "targets": [{"kind": "trials", "path": "robot"}]
+        }),
+    );
     let budget = budget.to_string();
     let output = aquamilr(&["calibrate", "calibration.json", "--budget", &budget, "--out", "out"], dir);
     assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
@@ -27,16 +42,12 @@ fn known_drag_and_servo_speed_come_back_from_synthetic_robot_trials() {
     let dir = tempfile::tempdir().unwrap();
     write(dir.path(), "water.json", &open_water());
     robot_trials(dir.path(), "water.json", 3, &["fluid.drag_axial=0.25", "servo.no_load_speed_rpm=35"]);
-    write(
+    let best = calibrated_best(
         dir.path(),
-        "calibration.json",
-        &json!({
-            "name": "recovery", "base": "water.json", "seed": 7, "trials": 3,
-            "free": {"fluid.drag_axial": [0.03, 0.5], "servo.no_load_speed_rpm": [20, 61]},
-            "targets": [{"kind": "trials", "path": "robot"}]
-        }),
+        ("recovery", "water.json", 7, 3),
+        json!({"fluid.drag_axial": [0.03, 0.5], "servo.no_load_speed_rpm": [20, 61]}),
+        60,
     );
-    let best = calibrated_best(dir.path(), 60);
     let drag = best["fluid"]["drag_axial"].as_f64().unwrap();
     let speed = best["servo"]["no_load_speed_rpm"].as_f64().unwrap();
     assert!((drag - 0.25).abs() < 0.02, "axial drag {drag}, known 0.25");
@@ -72,16 +83,12 @@ fn hardware_logs_with_a_head_track_recover_the_axial_drag() {
             trajectory.lines().map(|line| line.split(',').take(3).collect::<Vec<_>>().join(",")).collect();
         std::fs::write(folder.join("head_tracking.csv"), track.join("\n") + "\n").unwrap();
     }
-    write(
+    let best = calibrated_best(
         dir.path(),
-        "calibration.json",
-        &json!({
-            "name": "hardware", "base": "water.json", "seed": 5, "trials": 2,
-            "free": {"fluid.drag_axial": [0.03, 0.5]},
-            "targets": [{"kind": "trials", "path": "robot"}]
-        }),
+        ("hardware", "water.json", 5, 2),
+        json!({"fluid.drag_axial": [0.03, 0.5]}),
+        24,
     );
-    let best = calibrated_best(dir.path(), 24);
     let drag = best["fluid"]["drag_axial"].as_f64().unwrap();
     assert!((drag - 0.25).abs() < 0.02, "axial drag {drag}, known 0.25");
     let report = std::fs::read_to_string(dir.path().join("out/report.md")).unwrap();
@@ -120,16 +127,12 @@ fn known_post_friction_comes_back_from_synthetic_trials_in_a_channel_of_posts() 
     let dir = tempfile::tempdir().unwrap();
     write(dir.path(), "channel.json", &channel());
     robot_trials(dir.path(), "channel.json", 24, &["lattice.friction=0.45"]);
-    write(
+    let best = calibrated_best(
         dir.path(),
-        "calibration.json",
-        &json!({
-            "name": "friction", "base": "channel.json", "seed": 7, "trials": 24,
-            "free": {"lattice.friction": [0.1, 0.65]},
-            "targets": [{"kind": "trials", "path": "robot"}]
-        }),
+        ("friction", "channel.json", 7, 24),
+        json!({"lattice.friction": [0.1, 0.65]}),
+        40,
     );
-    let best = calibrated_best(dir.path(), 40);
     let friction = best["lattice"]["friction"].as_f64().unwrap();
     assert!((friction - 0.45).abs() < 0.1, "post friction {friction}, known 0.45");
 }
@@ -146,16 +149,12 @@ fn known_cable_slack_comes_back_from_synthetic_open_water_trials() {
         let dir = tempfile::tempdir().unwrap();
         write(dir.path(), "water.json", &open_water());
         robot_trials(dir.path(), "water.json", 3, &[&format!("cable.slack_mm={known}")]);
-        write(
+        let best = calibrated_best(
             dir.path(),
-            "calibration.json",
-            &json!({
-                "name": "slack", "base": "water.json", "seed": 7, "trials": 3,
-                "free": {"cable.slack_mm": [0.0, 5.0]},
-                "targets": [{"kind": "trials", "path": "robot"}]
-            }),
+            ("slack", "water.json", 7, 3),
+            json!({"cable.slack_mm": [0.0, 5.0]}),
+            30,
         );
-        let best = calibrated_best(dir.path(), 30);
         let slack = best["cable"]["slack_mm"].as_f64().unwrap();
         assert!((slack - known).abs() < 0.3, "cable slack {slack} mm, known {known} mm");
     }
